@@ -1,0 +1,63 @@
+// The `granpen` command line: parse, run the chosen subcommand, report errors in one line.
+#include <algorithm>
+#include <exception>
+#include <iostream>
+#include <map>
+
+#include "app/command.hpp"
+#include "core/error.hpp"
+#include "core/version.hpp"
+
+namespace granpen::app {
+
+std::vector<RegisteredCommand>& command_registry() {
+  static std::vector<RegisteredCommand> registry;
+  return registry;
+}
+
+Registration::Registration(std::string name, int order, Factory factory) {
+  command_registry().push_back({std::move(name), order, std::move(factory)});
+}
+
+}  // namespace granpen::app
+
+int main(int argc, char** argv) {
+  using namespace granpen::app;
+  CLI::App app{
+      "granpen: resistive force on a cone or punch pushed into a dry or wet granular layer.\n"
+      "Closed form (WG-MALT), slip-line fields and DEM, checked against each other.\n"
+      "Values are SI unless a unit suffix is given (28.6mm, 30deg, 2.1kPa).",
+      "granpen"};
+  app.set_version_flag("--version", std::string("granpen ") + granpen::kVersion);
+  app.require_subcommand(1);
+
+  auto& registry = command_registry();
+  std::sort(registry.begin(), registry.end(),
+            [](const auto& a, const auto& b) { return a.order < b.order; });
+  std::map<std::string, Runner> runners;
+  for (const auto& cmd : registry) runners[cmd.name] = cmd.factory(app);
+
+  std::string active = "granpen";
+  try {
+    app.parse(argc, argv);
+    for (auto* sub : app.get_subcommands()) {
+      active = "granpen " + sub->get_name();
+      return runners.at(sub->get_name())();
+    }
+    return kExitInputError;
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const granpen::InputError& e) {
+    std::cerr << active << ": error: " << e.what() << "\n";
+    return kExitInputError;
+  } catch (const granpen::FileError& e) {
+    std::cerr << active << ": error: " << e.what() << "\n";
+    return kExitFileError;
+  } catch (const granpen::ComputeError& e) {
+    std::cerr << active << ": error: " << e.what() << "\n";
+    return kExitComputeError;
+  } catch (const std::exception& e) {
+    std::cerr << active << ": internal error: " << e.what() << "\n";
+    return 1;
+  }
+}

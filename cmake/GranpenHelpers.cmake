@@ -1,0 +1,30 @@
+# Shared build settings for granpen targets.
+
+# Warnings (and -Werror in CI) plus the opt-in sanitizer build, applied to every granpen target.
+function(granpen_target_defaults target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                         -Wno-sign-conversion)
+  if(GRANPEN_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(GRANPEN_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
+                           -fno-sanitize-recover=undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# granpen_add_library(NAME [DEPENDS granpen::x ...] [PUBLIC_LIBS ...])
+# One static library per source folder, from every *.cpp in it, aliased granpen::NAME.
+# Headers live next to the sources and are included as "NAME/header.hpp".
+function(granpen_add_library name)
+  cmake_parse_arguments(ARG "" "" "DEPENDS;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  add_library(granpen_${name} STATIC ${sources})
+  add_library(granpen::${name} ALIAS granpen_${name})
+  target_include_directories(granpen_${name} PUBLIC ${PROJECT_SOURCE_DIR}
+                             ${PROJECT_BINARY_DIR}/generated)
+  target_link_libraries(granpen_${name} PUBLIC ${ARG_DEPENDS} ${ARG_PUBLIC_LIBS}
+                        PRIVATE ${ARG_PRIVATE_LIBS})
+  granpen_target_defaults(granpen_${name})
+endfunction()

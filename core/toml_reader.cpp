@@ -1,0 +1,123 @@
+#include "core/toml_reader.hpp"
+
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+
+namespace granpen {
+
+TomlReader::TomlReader(std::shared_ptr<toml::table> root, const toml::table* table,
+                       std::string source, std::string prefix)
+    : root_(std::move(root)), table_(table), source_(std::move(source)),
+      prefix_(std::move(prefix)) {}
+
+TomlReader TomlReader::from_string(std::string_view text, std::string source) {
+  if (text.find('\0') != std::string_view::npos)
+    throw FileError(source + ": binary data, not a TOML file");
+  try {
+    auto root = std::make_shared<toml::table>(toml::parse(text, source));
+    const toml::table* t = root.get();
+    return TomlReader(std::move(root), t, std::move(source), "");
+  } catch (const toml::parse_error& e) {
+    std::ostringstream msg;
+    msg << source << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
+        << e.description();
+    throw FileError(msg.str());
+  }
+}
+
+TomlReader TomlReader::from_file(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) throw FileError("file '" + path.string() + "' not found");
+  return from_string(read_text_file(path), path.string());
+}
+
+std::string TomlReader::where(std::string_view key) const {
+  return "'" + prefix_ + std::string(key) + "' in " + source_;
+}
+
+TomlReader TomlReader::section(std::string_view name) const {
+  const toml::node* node = table_->get(name);
+  static const toml::table kEmpty;
+  if (!node) return TomlReader(root_, &kEmpty, source_, prefix_ + std::string(name) + ".");
+  const toml::table* t = node->as_table();
+  if (!t) throw InputError(where(name) + " must be a table ([" + std::string(name) + "])");
+  return TomlReader(root_, t, source_, prefix_ + std::string(name) + ".");
+}
+
+bool TomlReader::has(std::string_view key) const { return table_->contains(key); }
+
+double TomlReader::value_to_si(const toml::node& node, const ParamSpec& spec) const {
+  double v = 0.0;
+  if (auto d = node.value_exact<double>()) {
+    v = *d;
+  } else if (auto i = node.value_exact<int64_t>()) {
+    v = static_cast<double>(*i);
+  } else if (auto s = node.value_exact<std::string>()) {
+    v = parse_quantity(*s, spec.dim, std::string(spec.what) + " (" + where(spec.key) + ")");
+  } else {
+    throw InputError(where(spec.key) + " must be a number or a string with a unit");
+  }
+  require_in_range(std::string(spec.what) + " (" + where(spec.key) + ")", v, spec.range,
+                   spec.shown_scale(), spec.shown_unit);
+  return v;
+}
+
+std::optional<double> TomlReader::optional_quantity(const ParamSpec& spec) const {
+  const toml::node* node = table_->get(spec.key);
+  if (!node) return spec.default_si;
+  return value_to_si(*node, spec);
+}
+
+double TomlReader::quantity(const ParamSpec& spec) const {
+  auto v = optional_quantity(spec);
+  if (!v) throw InputError("missing key " + where(spec.key) + " (" + std::string(spec.help) + ")");
+  return *v;
+}
+
+std::vector<double> TomlReader::quantity_list(const ParamSpec& spec) const {
+  const toml::node* node = table_->get(spec.key);
+  if (!node) {
+    if (spec.default_si) return {*spec.default_si};
+    throw InputError("missing key " + where(spec.key) + " (" + std::string(spec.help) + ")");
+  }
+  const toml::array* arr = node->as_array();
+  if (!arr) return {value_to_si(*node, spec)};
+  std::vector<double> out;
+  for (const auto& item : *arr) out.push_back(value_to_si(item, spec));
+  if (out.empty()) throw InputError(where(spec.key) + " must not be an empty list");
+  return out;
+}
+
+std::optional<std::string> TomlReader::optional_string(std::string_view key) const {
+  const toml::node* node = table_->get(key);
+  if (!node) return std::nullopt;
+  auto s = node->value_exact<std::string>();
+  if (!s) throw InputError(where(key) + " must be a string");
+  return *s;
+}
+
+std::string TomlReader::string(std::string_view key, std::optional<std::string> fallback) const {
+  auto s = optional_string(key);
+  if (s) return *s;
+  if (fallback) return *fallback;
+  throw InputError("missing key " + where(key));
+}
+
+void TomlReader::require_known_keys(const std::vector<std::string>& allowed) const {
+  for (const auto& [k, v] : *table_) {
+    const std::string key(k.str());
+    bool ok = false;
+    for (const auto& a : allowed) ok = ok || a == key;
+    if (ok) continue;
+    std::string msg = "unknown key " + where(key);
+    if (auto near = nearest(key, allowed)) msg += "; did you mean '" + *near + "'?";
+    else {
+      msg += "; valid keys:";
+      for (const auto& a : allowed) msg += " " + a;
+    }
+    throw InputError(msg);
+  }
+}
+
+}  // namespace granpen

@@ -1,0 +1,55 @@
+#pragma once
+// Reading case and material files (TOML): every value read through a declared ParamSpec, every
+// key accounted for. An unknown key is an error that names the key, the file and the nearest
+// valid key; a missing required key names the key and the file.
+#include <filesystem>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "core/schema.hpp"
+
+namespace granpen {
+
+class TomlReader {
+ public:
+  /// Parses a file; throws FileError "<file>:<line>:<col>: <reason>" on a syntax error.
+  static TomlReader from_file(const std::filesystem::path& path);
+  /// Parses text (`source` names it in messages).
+  static TomlReader from_string(std::string_view text, std::string source);
+
+  /// A sub-table `[name]` as its own reader (keys are reported as "name.key").
+  [[nodiscard]] TomlReader section(std::string_view name) const;
+  [[nodiscard]] bool has(std::string_view key) const;
+
+  /// A quantity: a number (SI) or a string with a unit ("28.6 mm"). Uses the spec's default if
+  /// the key is absent; throws if absent without default.
+  double quantity(const ParamSpec& spec) const;
+  std::optional<double> optional_quantity(const ParamSpec& spec) const;
+  /// A list of quantities, each checked against the spec's range.
+  std::vector<double> quantity_list(const ParamSpec& spec) const;
+  std::string string(std::string_view key, std::optional<std::string> fallback = {}) const;
+  std::optional<std::string> optional_string(std::string_view key) const;
+
+  /// Throws InputError for any key of this table that is not in `allowed`.
+  void require_known_keys(const std::vector<std::string>& allowed) const;
+
+  [[nodiscard]] const std::string& source() const { return source_; }
+  [[nodiscard]] const toml::table& table() const { return *table_; }
+
+ private:
+  TomlReader(std::shared_ptr<toml::table> root, const toml::table* table, std::string source,
+             std::string prefix);
+  [[nodiscard]] std::string where(std::string_view key) const;
+  [[nodiscard]] double value_to_si(const toml::node& node, const ParamSpec& spec) const;
+
+  std::shared_ptr<toml::table> root_;
+  const toml::table* table_;
+  std::string source_;
+  std::string prefix_;
+};
+
+}  // namespace granpen

@@ -1,0 +1,3 @@
+granpen_add_library(solver
+  DEPENDS granpen::core
+  PUBLIC_LIBS Eigen3::Eigen GSL::gsl OpenMP::OpenMP_CXX)
