@@ -6,20 +6,15 @@
 #include "core/builtin_materials.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/params.hpp"
 #include "core/toml_reader.hpp"
 
 namespace granpen {
 namespace {
 
-constexpr double kMaxFrictionAngle = 60.0 * kDegree;  // beyond this no granular material
-
-const ParamSpec kFrictionAngle{"friction_angle", "friction angle phi", Dimension::kAngle, "deg",
-                               Range::open_closed(0.0, kMaxFrictionAngle), std::nullopt,
-                               "internal friction angle (angle of repose)"};
-const ParamSpec kPacking{"packing_fraction", "packing fraction psi", Dimension::kDimensionless, "",
-                         Range::open(0.0, 1.0), std::nullopt, "solid volume fraction of the layer"};
-const ParamSpec kDensity{"density", "grain density rho_g", Dimension::kDensity, "kg/m3",
-                         Range::positive(), std::nullopt, "density of the grain material"};
+const ParamSpec& kFrictionAngle = params::kFrictionAngle;
+const ParamSpec& kPacking = params::kPackingFraction;
+const ParamSpec& kDensity = params::kDensity;
 const ParamSpec kYoung{"youngs_modulus", "Young's modulus E", Dimension::kPressure, "Pa",
                        Range::positive(), std::nullopt, "particle Young's modulus"};
 const ParamSpec kPoisson{"poisson_ratio", "Poisson ratio nu", Dimension::kDimensionless, "",

@@ -1,0 +1,58 @@
+// `granpen model`: the WG-MALT closed form for one cone and layer.
+#include <iostream>
+#include <memory>
+
+#include "app/command.hpp"
+#include "app/layer_options.hpp"
+#include "app/model_job.hpp"
+#include "app/options.hpp"
+#include "core/error.hpp"
+#include "core/params.hpp"
+
+namespace granpen::app {
+namespace {
+
+constexpr std::size_t kDefaultPoints = 50;
+constexpr std::size_t kMaxPoints = 10'000'000;
+constexpr std::size_t kPrintedRows = 10;
+
+struct ModelOptions {
+  LayerOptions layer;
+  std::optional<double> cohesion;
+  std::optional<double> depth_max;
+  std::size_t points = kDefaultPoints;
+  std::string csv, json;
+};
+
+int run(const ModelOptions& o) {
+  require_in_range("points", static_cast<double>(o.points),
+                   Range::closed(2.0, static_cast<double>(kMaxPoints)));
+  ModelJob job;
+  job.material = o.layer.resolve_material();
+  job.cone = o.layer.cone();
+  job.layer = o.layer.layer(job.material, true);
+  job.layer.cohesion = o.cohesion.value_or(0.0);
+  job.depth_max = o.depth_max.value_or(wgmalt::burial_depth(job.cone));
+  job.points = o.points;
+  job.printed_rows = kPrintedRows;
+  if (!o.csv.empty()) job.csv_path = o.csv;
+  if (!o.json.empty()) job.json_path = o.json;
+  run_model_job(job, std::cout);
+  return kExitOk;
+}
+
+const Registration reg{"model", 10, [](CLI::App& parent) -> Runner {
+  auto* sub = parent.add_subcommand(
+      "model", "WG-MALT closed form: K_phi, K_c, beta, f(Theta) and the force-depth curve");
+  auto o = std::make_shared<ModelOptions>();
+  o->layer.add_to(sub, true);
+  add_quantity(sub, "--cohesion", o->cohesion, params::kCohesion);
+  add_quantity(sub, "--depth-max", o->depth_max, params::kDepthMax);
+  sub->add_option("--points", o->points, "number of depths in the curve [2, 1e7]");
+  sub->add_option("--out", o->csv, "write the curve as CSV (depth_m,R_p_m,V_p_m3,S_p_m2,F_dry_N,F_C_N,F_wet_N)");
+  sub->add_option("--json", o->json, "write a JSON summary (inputs, K_phi, K_c, beta_deg, f_theta, citations)");
+  return [o] { return run(*o); };
+}};
+
+}  // namespace
+}  // namespace granpen::app
