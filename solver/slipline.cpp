@@ -463,6 +463,14 @@ Solution solve(const Problem& problem) {
   sol.fold = detect_folds(b.nodes, sol.cells, kDegenerateArea * a * a / n2);
   for (std::size_t i = 0; i <= b.N; ++i) sol.surface_nodes.push_back(b.X(i, i));
   for (std::size_t i = 0; i <= b.N; ++i) sol.wall_nodes.push_back(b.wall_node(i));
+  for (std::size_t kk = b.N + 1; kk-- > 0;) sol.outer_alpha.push_back(b.X(kk, b.N));
+  for (std::size_t l = 1; l <= b.M; ++l) sol.outer_alpha.push_back(b.Y(l, b.N));
+  if (!k.wall_on_ray)
+    for (std::size_t j = 1; j <= b.N; ++j) sol.outer_alpha.push_back(b.W(b.N, j));
+  sol.region_boundaries.resize(k.wall_on_ray ? 1 : 2);
+  for (std::size_t i = 0; i <= b.N; ++i) sol.region_boundaries[0].push_back(b.X(0, i));
+  if (!k.wall_on_ray)
+    for (std::size_t i = 0; i <= b.N; ++i) sol.region_boundaries[1].push_back(b.Y(b.M, i));
   sol.nodes = std::move(b.nodes);
 
   // Load on the wall: F = int (sigma_z + tau_rz cot Theta_w) w(r) dr, w = 2 pi r or 1.

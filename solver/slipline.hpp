@@ -91,6 +91,8 @@ struct Solution {
   std::vector<Cell> cells;
   std::vector<std::size_t> surface_nodes;  // free surface, from the edge outwards
   std::vector<std::size_t> wall_nodes;     // intruder surface, from the edge to the axis
+  std::vector<std::size_t> outer_alpha;    // the last alpha-line, from the surface to the axis
+  std::vector<std::vector<std::size_t>> region_boundaries;  // passive|fan, fan|active beta-lines
   std::vector<WallPoint> wall;
   double wall_half_angle = 0.0;  // half-angle of the loaded surface (pi/2 flat, beta stagnant)
   double wall_psi = 0.0;         // psi prescribed on it
