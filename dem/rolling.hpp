@@ -1,0 +1,85 @@
+#pragma once
+// Rolling-resistance sub-models (the "rolling" role of the contact composite):
+// - Jiang et al. (2015), Eq. (5) of Iikawa & Katsuragi (2024):
+//     M_r = min[0.525 |F_n| chi r*, 0.25 (chi r*)^2 (k_n dtheta_r + gamma_n omega_r)],
+//   history = accumulated relative rolling angle dtheta_r (vector in the tangent plane);
+// - LIGGGHTS `rolling_friction epsd3` (elastic-plastic spring-dashpot, Kloss et al. 2012),
+//   for cross-checks with the peer engine: history = the spring torque itself,
+//     dM = -k_r omega_r dt, k_r = k_f k_n mu_r^2 r*^2, |M_spring| <= mu_r r* |F_n|,
+//     damping -eta_r 2 sqrt(I_r k_r) omega_r while not at the limit.
+#include "dem/vec3.hpp"
+
+namespace granpen::dem {
+
+/// Eq. (5) limit and spring coefficients of Jiang et al. (2015).
+inline constexpr double kJiangRollingLimit = 0.525;
+inline constexpr double kJiangRollingSpring = 0.25;
+inline constexpr double kJiangTwistingLimit = 0.65;
+inline constexpr double kJiangTwistingSpring = 0.5;
+
+/// Jiang rolling torque on i. `theta` (history) is advanced by `omega_r` (tangential part of
+/// omega_i - omega_j) over dt; returned torque M_r on i (on j: -M_r). `at_limit` set when capped.
+inline Vec3 jiang_rolling_torque(Vec3& theta, const Vec3& omega_r, const Vec3& n, double chi,
+                                 double r_eff, double kn, double gn, double fn, double dt,
+                                 bool& at_limit) {
+  theta += omega_r * dt;
+  theta = tangential_part(theta, n);
+  const double l = chi * r_eff;
+  const double c = kJiangRollingSpring * l * l;
+  const double m_max = kJiangRollingLimit * std::abs(fn) * l;
+  const double spring = c * kn * norm(theta);
+  if (spring > m_max) {
+    at_limit = true;
+    theta *= m_max / spring;  // plastic rolling: the spring stays at the limit
+    return theta * (-c * kn);
+  }
+  at_limit = false;
+  return (theta * kn + omega_r * gn) * (-c);
+}
+
+/// Jiang twisting torque on i along n: `theta_s` (history) advanced by omega_s =
+/// (omega_i - omega_j) . n; Eq. (5) with the sliding friction mu of the pair.
+inline double jiang_twisting_torque(double& theta_s, double omega_s, double chi, double r_eff,
+                                    double kt, double gt, double mu, double fn, double dt,
+                                    bool& at_limit) {
+  theta_s += omega_s * dt;
+  const double l = chi * r_eff;
+  const double c = kJiangTwistingSpring * l * l;
+  const double m_max = kJiangTwistingLimit * mu * std::abs(fn) * l;
+  const double spring = c * kt * std::abs(theta_s);
+  if (spring > m_max) {
+    at_limit = true;
+    theta_s *= m_max / spring;
+    return -c * kt * theta_s;
+  }
+  at_limit = false;
+  return -c * (kt * theta_s + gt * omega_s);
+}
+
+/// LIGGGHTS epsd3 parameters of one pair type.
+struct Epsd3Params {
+  double mu_r = 0.0;       // rolling friction coefficient
+  double stiffness = 1.0;  // k_r / (k_n mu_r^2 r*^2)
+  double damping = 0.0;    // eta_r
+};
+
+/// epsd3 rolling torque on i. `m_spring` (history) is the elastic torque; `i_eff` the
+/// effective rolling inertia 1 / (1/(I_i + m_i r_i^2) + 1/(I_j + m_j r_j^2)).
+inline Vec3 epsd3_rolling_torque(Vec3& m_spring, const Vec3& omega_r, const Vec3& n,
+                                 const Epsd3Params& p, double r_eff, double kn, double i_eff,
+                                 double fn, double dt, bool& at_limit) {
+  const double kr = p.stiffness * kn * p.mu_r * p.mu_r * r_eff * r_eff;
+  m_spring = tangential_part(m_spring, n);
+  m_spring -= omega_r * (kr * dt);
+  const double m_max = p.mu_r * r_eff * std::abs(fn);
+  const double mag = norm(m_spring);
+  if (mag > m_max) {
+    at_limit = true;
+    m_spring *= m_max / mag;
+    return m_spring;
+  }
+  at_limit = false;
+  return m_spring - omega_r * (p.damping * 2.0 * std::sqrt(i_eff * kr));
+}
+
+}  // namespace granpen::dem

@@ -1,0 +1,706 @@
+#include "dem/system.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <numeric>
+
+#include <omp.h>
+
+#include "core/error.hpp"
+#include "dem/tangential.hpp"
+
+namespace granpen::dem {
+namespace {
+
+constexpr double kInertiaFactor = 0.4;  // I = 2/5 m r^2 (solid sphere)
+constexpr double kMaxSpeed = 20.0;      // [m/s] a grain faster than this is a blow-up
+constexpr int kForceComponents = 6;     // fx fy fz tx ty tz per particle in thread buffers
+
+template <class T>
+void put(std::string& out, const T& v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <class T>
+void put_vec(std::string& out, const std::vector<T>& v) {
+  put(out, static_cast<std::uint64_t>(v.size()));
+  out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+}
+template <class T>
+T get(const std::string& in, std::size_t& pos) {
+  if (pos + sizeof(T) > in.size()) throw FileError("checkpoint is truncated");
+  T v;
+  std::memcpy(&v, in.data() + pos, sizeof(T));
+  pos += sizeof(T);
+  return v;
+}
+template <class T>
+void get_vec(const std::string& in, std::size_t& pos, std::vector<T>& v) {
+  const auto n = get<std::uint64_t>(in, pos);
+  if (pos + n * sizeof(T) > in.size()) throw FileError("checkpoint is truncated");
+  v.resize(n);
+  std::memcpy(v.data(), in.data() + pos, n * sizeof(T));
+  pos += n * sizeof(T);
+}
+
+inline double wrap_delta(double d, double len) {
+  if (d > 0.5 * len) return d - len;
+  if (d < -0.5 * len) return d + len;
+  return d;
+}
+
+}  // namespace
+
+void Particles::resize(std::size_t n) {
+  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
+                  &mass})
+    v->resize(n, 0.0);
+  id.resize(n, 0);
+}
+
+void Particles::add(std::int64_t pid, double r, double m, const Vec3& pos) {
+  resize(size() + 1);
+  const std::size_t i = size() - 1;
+  x[i] = pos.x; y[i] = pos.y; z[i] = pos.z;
+  radius[i] = r; mass[i] = m; id[i] = pid;
+}
+
+System::System(const SystemConfig& config, const ContactModel& model, Particles particles)
+    : cfg_(config), model_(model), p_(std::move(particles)) {
+  if (cfg_.threads < 1) cfg_.threads = 1;
+  const std::size_t n = p_.size();
+  inv_mass_.resize(n);
+  inv_inertia_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    inv_mass_[i] = 1.0 / p_.mass[i];
+    inv_inertia_[i] = 1.0 / (kInertiaFactor * p_.mass[i] * p_.radius[i] * p_.radius[i]);
+    p_.x[i] -= cfg_.width_x * std::floor(p_.x[i] / cfg_.width_x);
+    p_.y[i] -= cfg_.width_y * std::floor(p_.y[i] / cfg_.width_y);
+  }
+  x0_ = p_.x; y0_ = p_.y; z0_ = p_.z;
+  floor_hist_.assign(n * static_cast<std::size_t>(model_.wall_stride), 0.0);
+  cone_hist_.assign(n * static_cast<std::size_t>(model_.wall_stride), 0.0);
+  nbr_start_.assign(n + 1, 0);
+  compute_forces();
+}
+
+void System::set_model(const ContactModel& model) {
+  const bool same_layout = model.stride == model_.stride && model.wall_stride == model_.wall_stride &&
+                           model.off_rolling == model_.off_rolling &&
+                           model.off_twisting == model_.off_twisting && model.off_bond == model_.off_bond;
+  model_ = model;
+  if (!same_layout) {
+    hist_.assign(nbr_j_.size() * static_cast<std::size_t>(model_.stride), 0.0);
+    floor_hist_.assign(p_.size() * static_cast<std::size_t>(model_.wall_stride), 0.0);
+    cone_hist_.assign(p_.size() * static_cast<std::size_t>(model_.wall_stride), 0.0);
+  }
+  force_rebuild_ = true;  // the cutoff may change (bond reach)
+}
+
+double System::cutoff(double ri, double rj) const {
+  const double reach = model_.cohesive ? model_.bond.range * (ri + rj) : 0.0;
+  return ri + rj + reach + cfg_.skin;
+}
+
+bool System::needs_rebuild() const {
+  if (force_rebuild_) return true;
+  const double lim2 = 0.25 * cfg_.skin * cfg_.skin;
+  const std::size_t n = p_.size();
+  bool need = false;
+#pragma omp parallel for num_threads(cfg_.threads) reduction(|| : need) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = wrap_delta(p_.x[i] - x0_[i], cfg_.width_x);
+    const double dy = wrap_delta(p_.y[i] - y0_[i], cfg_.width_y);
+    const double dz = p_.z[i] - z0_[i];
+    need = need || (dx * dx + dy * dy + dz * dz > lim2);
+  }
+  return need;
+}
+
+void System::rebuild() {
+  const std::size_t n = p_.size();
+  ++rebuilds_;
+  force_rebuild_ = false;
+  if (n == 0) {
+    nbr_start_.assign(1, 0);
+    nbr_j_.clear();
+    hist_.clear();
+    return;
+  }
+  // ---- cell grid -----------------------------------------------------------------------
+  const double rmax = *std::max_element(p_.radius.begin(), p_.radius.end());
+  const double cell = cutoff(rmax, rmax);
+  const auto nx = static_cast<std::size_t>(std::floor(cfg_.width_x / cell));
+  const auto ny = static_cast<std::size_t>(std::floor(cfg_.width_y / cell));
+  if (nx < 3 || ny < 3)
+    throw InputError("periodic box " + format_number(cfg_.width_x * 1e3) + " x " +
+                     format_number(cfg_.width_y * 1e3) + " mm is narrower than 3 neighbour cells of " +
+                     format_number(cell * 1e3) + " mm");
+  const double cx = cfg_.width_x / static_cast<double>(nx);
+  const double cy = cfg_.width_y / static_cast<double>(ny);
+  const auto [zmin_it, zmax_it] = std::minmax_element(p_.z.begin(), p_.z.end());
+  const double zmin = *zmin_it;
+  const auto nz = static_cast<std::size_t>(std::floor((*zmax_it - zmin) / cell)) + 1;
+  const std::size_t ncell = nx * ny * nz;
+  std::vector<std::uint32_t> cell_of(n);
+  auto clampi = [](double v, std::size_t m) {
+    const auto k = static_cast<std::ptrdiff_t>(std::floor(v));
+    return static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(k, 0, static_cast<std::ptrdiff_t>(m) - 1));
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t ix = clampi(p_.x[i] / cx, nx), iy = clampi(p_.y[i] / cy, ny),
+                      iz = clampi((p_.z[i] - zmin) / cell, nz);
+    cell_of[i] = static_cast<std::uint32_t>((iz * ny + iy) * nx + ix);
+  }
+  // ---- sort by (cell, id): counting sort, then by id inside each cell --------------------
+  std::vector<std::uint32_t> cell_start(ncell + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++cell_start[cell_of[i] + 1];
+  std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
+  std::vector<std::uint32_t> perm(n);  // perm[new] = old
+  {
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) perm[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t c = 0; c < ncell; ++c)
+      std::sort(perm.begin() + cell_start[c], perm.begin() + cell_start[c + 1],
+                [this](std::uint32_t a, std::uint32_t b) { return p_.id[a] < p_.id[b]; });
+  }
+  std::vector<std::uint32_t> inv(n);
+  for (std::size_t k = 0; k < n; ++k) inv[perm[k]] = static_cast<std::uint32_t>(k);
+
+  // ---- remember the non-zero pair histories under the new indices ------------------------
+  const auto stride = static_cast<std::size_t>(model_.stride);
+  struct Carried {
+    std::uint64_t key;
+    std::uint32_t slot;
+    bool flip;
+  };
+  std::vector<Carried> carried;
+  for (std::size_t io = 0; io + 1 < nbr_start_.size(); ++io)
+    for (std::uint32_t k = nbr_start_[io]; k < nbr_start_[io + 1]; ++k) {
+      const double* h = &hist_[k * stride];
+      bool nonzero = false;
+      for (std::size_t s = 0; s < stride; ++s) nonzero = nonzero || h[s] != 0.0;
+      if (!nonzero) continue;
+      std::uint64_t a = inv[io], b = inv[nbr_j_[k]];
+      const bool flip = a > b;
+      if (flip) std::swap(a, b);
+      carried.push_back({(a << 32) | b, k, flip});
+    }
+  std::sort(carried.begin(), carried.end(),
+            [](const Carried& l, const Carried& r) { return l.key < r.key; });
+
+  // ---- permute the particle arrays ---------------------------------------------------------
+  auto permute = [&perm, n](auto& v, std::size_t per) {
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    std::vector<T> out(v.size());
+    for (std::size_t k = 0; k < n; ++k)
+      for (std::size_t s = 0; s < per; ++s) out[k * per + s] = v[perm[k] * per + s];
+    v.swap(out);
+  };
+  for (auto* v : {&p_.x, &p_.y, &p_.z, &p_.vx, &p_.vy, &p_.vz, &p_.wx, &p_.wy, &p_.wz, &p_.fx,
+                  &p_.fy, &p_.fz, &p_.tx, &p_.ty, &p_.tz, &p_.radius, &p_.mass, &inv_mass_,
+                  &inv_inertia_})
+    permute(*v, 1);
+  permute(p_.id, 1);
+  permute(floor_hist_, static_cast<std::size_t>(model_.wall_stride));
+  permute(cone_hist_, static_cast<std::size_t>(model_.wall_stride));
+  {
+    std::vector<std::uint32_t> c2(n);
+    for (std::size_t k = 0; k < n; ++k) c2[k] = cell_of[perm[k]];
+    cell_of.swap(c2);
+  }
+
+  // ---- half neighbour list, two passes (count, fill) ---------------------------------------
+  const double lx = cfg_.width_x, ly = cfg_.width_y;
+  auto for_neighbours = [&](std::size_t i, auto&& visit) {
+    const std::size_t c = cell_of[i];
+    const std::size_t ix = c % nx, iy = (c / nx) % ny, iz = c / (nx * ny);
+    for (int dz = -1; dz <= 1; ++dz) {
+      const auto jz = static_cast<std::ptrdiff_t>(iz) + dz;
+      if (jz < 0 || jz >= static_cast<std::ptrdiff_t>(nz)) continue;
+      for (int dy = -1; dy <= 1; ++dy) {
+        const std::size_t jy = (iy + ny + static_cast<std::size_t>(dy + 1) - 1) % ny;
+        for (int dx = -1; dx <= 1; ++dx) {
+          const std::size_t jx = (ix + nx + static_cast<std::size_t>(dx + 1) - 1) % nx;
+          const std::size_t cc = (static_cast<std::size_t>(jz) * ny + jy) * nx + jx;
+          for (std::uint32_t j = cell_start[cc]; j < cell_start[cc + 1]; ++j) {
+            if (j <= i) continue;
+            const double ddx = wrap_delta(p_.x[i] - p_.x[j], lx);
+            const double ddy = wrap_delta(p_.y[i] - p_.y[j], ly);
+            const double ddz = p_.z[i] - p_.z[j];
+            const double rc = cutoff(p_.radius[i], p_.radius[j]);
+            if (ddx * ddx + ddy * ddy + ddz * ddz < rc * rc) visit(j);
+          }
+        }
+      }
+    }
+  };
+  std::vector<std::uint32_t> count(n + 1, 0);
+#pragma omp parallel for num_threads(cfg_.threads) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t c = 0;
+    for_neighbours(i, [&c](std::uint32_t) { ++c; });
+    count[i + 1] = c;
+  }
+  std::partial_sum(count.begin(), count.end(), count.begin());
+  nbr_start_.swap(count);
+  nbr_j_.assign(nbr_start_[n], 0);
+#pragma omp parallel for num_threads(cfg_.threads) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t k = nbr_start_[i];
+    for_neighbours(i, [&](std::uint32_t j) { nbr_j_[k++] = j; });
+    std::sort(nbr_j_.begin() + nbr_start_[i], nbr_j_.begin() + nbr_start_[i + 1]);
+  }
+  // ---- carry the histories over -------------------------------------------------------------
+  std::vector<double> h(nbr_j_.size() * stride, 0.0);
+  std::size_t c = 0;
+  for (std::size_t i = 0; i < n && c < carried.size(); ++i)
+    for (std::uint32_t k = nbr_start_[i]; k < nbr_start_[i + 1] && c < carried.size(); ++k) {
+      const std::uint64_t key = (static_cast<std::uint64_t>(i) << 32) | nbr_j_[k];
+      while (c < carried.size() && carried[c].key < key) ++c;
+      if (c < carried.size() && carried[c].key == key) {
+        const double* src = &hist_[carried[c].slot * stride];
+        double* dst = &h[k * stride];
+        const double sign = carried[c].flip ? -1.0 : 1.0;
+        for (std::size_t s = 0; s < stride; ++s) dst[s] = src[s];
+        // vector histories change sign with the pair's orientation; twisting and bond do not
+        for (int s = 0; s < kTangentialHistory; ++s) dst[s] *= sign;
+        if (model_.off_rolling >= 0)
+          for (int s = 0; s < 3; ++s) dst[model_.off_rolling + s] *= sign;
+        ++c;
+      }
+    }
+  hist_.swap(h);
+  x0_ = p_.x; y0_ = p_.y; z0_ = p_.z;
+}
+
+template <RollingModel R, bool Twist, bool Bond>
+void System::pair_forces() {
+  const std::size_t n = p_.size();
+  const int nt = cfg_.threads;
+  if (thread_buf_.size() != static_cast<std::size_t>(nt)) thread_buf_.resize(static_cast<std::size_t>(nt));
+  const double lx = cfg_.width_x, ly = cfg_.width_y, dt = cfg_.timestep;
+  const auto stride = static_cast<std::size_t>(model_.stride);
+  const ContactModel& m = model_;
+  const double* __restrict px = p_.x.data(); const double* __restrict py = p_.y.data();
+  const double* __restrict pz = p_.z.data();
+  const double* __restrict vx = p_.vx.data(); const double* __restrict vy = p_.vy.data();
+  const double* __restrict vz = p_.vz.data();
+  const double* __restrict wx = p_.wx.data(); const double* __restrict wy = p_.wy.data();
+  const double* __restrict wz = p_.wz.data();
+  const double* __restrict rad = p_.radius.data(); const double* __restrict mass = p_.mass.data();
+  const double* __restrict inv_i = inv_inertia_.data();
+  const std::uint32_t* __restrict start = nbr_start_.data();
+  const std::uint32_t* __restrict nj = nbr_j_.data();
+  double* __restrict hist = hist_.data();
+  const double max_ov = cfg_.max_overlap;
+  std::size_t bad = std::numeric_limits<std::size_t>::max();
+
+#pragma omp parallel num_threads(nt) reduction(min : bad)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    std::vector<double>& buf = thread_buf_[t];
+    buf.assign(n * kForceComponents, 0.0);
+    double* __restrict f = buf.data();
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 xi{px[i], py[i], pz[i]};
+      const Vec3 vi{vx[i], vy[i], vz[i]};
+      const Vec3 wi{wx[i], wy[i], wz[i]};
+      const double ri = rad[i], mi = mass[i];
+      Vec3 fi, ti;
+      for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
+        const std::uint32_t j = nj[k];
+        double* h = hist + k * stride;
+        const Vec3 d{wrap_delta(xi.x - px[j], lx), wrap_delta(xi.y - py[j], ly), xi.z - pz[j]};
+        const double rsq = dot(d, d);
+        const double rj = rad[j];
+        const double rsum = ri + rj;
+        if (rsq >= rsum * rsum) {
+          // Out of contact: springs relax; only a bridge may still pull (Eq. 6).
+          for (int s = 0; s < m.wall_stride; ++s) h[s] = 0.0;
+          if constexpr (Bond) {
+            if (h[m.off_bond] != 0.0) {
+              const double r = std::sqrt(rsq);
+              const Vec3 nrm = d * (1.0 / r);
+              const double vn = dot(vi - Vec3{vx[j], vy[j], vz[j]}, nrm);
+              const double fb = bond_force(m.bond, rsum, r - rsum, vn, h[m.off_bond]);
+              if (fb > 0.0) {
+                const Vec3 fc = nrm * (-fb);
+                fi += fc;
+                f[kForceComponents * j + 0] -= fc.x;
+                f[kForceComponents * j + 1] -= fc.y;
+                f[kForceComponents * j + 2] -= fc.z;
+              }
+            }
+          }
+          continue;
+        }
+        const double r = std::sqrt(rsq);
+        const Vec3 nrm = d * (1.0 / r);
+        const double delta = rsum - r;
+        if (delta > max_ov * std::min(ri, rj)) bad = std::min(bad, static_cast<std::size_t>(i));
+        const double mj = mass[j];
+        const double r_eff = ri * rj / rsum;
+        const double m_eff = mi * mj / (mi + mj);
+        const HertzCoefficients c = hertz_coefficients(m.elastic, m.xi, r_eff, m_eff, delta);
+        const Vec3 vj{vx[j], vy[j], vz[j]};
+        const Vec3 wj{wx[j], wy[j], wz[j]};
+        const Vec3 vr = vi - vj;
+        const double vn = dot(vr, nrm);
+        const double cri = ri - 0.5 * delta, crj = rj - 0.5 * delta;
+        const Vec3 vt = vr - nrm * vn - cross(wi * cri + wj * crj, nrm);
+        const double fn = hertz_normal_force(c, delta, vn);
+        Vec3 s{h[0], h[1], h[2]};
+        bool sliding = false;
+        const Vec3 ft = tangential_force(s, vt, nrm, c.kt, c.gt, m.mu_pp, fn, dt, sliding);
+        h[0] = s.x; h[1] = s.y; h[2] = s.z;
+        Vec3 force = nrm * fn + ft;
+        Vec3 tq_i = cross(nrm, ft) * (-cri);
+        Vec3 tq_j = cross(nrm, ft) * (-crj);
+        if constexpr (R != RollingModel::kNone || Twist) {
+          const Vec3 wrel = wi - wj;
+          const double ws = dot(wrel, nrm);
+          if constexpr (R != RollingModel::kNone) {
+            const Vec3 wr = wrel - nrm * ws;
+            double* hr = h + m.off_rolling;
+            Vec3 th{hr[0], hr[1], hr[2]};
+            bool lim = false;
+            Vec3 mr;
+            if constexpr (R == RollingModel::kJiang) {
+              mr = jiang_rolling_torque(th, wr, nrm, m.chi, r_eff, c.kn, c.gn, fn, dt, lim);
+            } else {
+              const double ii = 1.0 / inv_i[i] + mi * ri * ri;
+              const double ij = 1.0 / inv_i[j] + mj * rj * rj;
+              mr = epsd3_rolling_torque(th, wr, nrm, m.epsd3, r_eff, c.kn, ii * ij / (ii + ij), fn,
+                                        dt, lim);
+            }
+            hr[0] = th.x; hr[1] = th.y; hr[2] = th.z;
+            tq_i += mr;
+            tq_j -= mr;
+          }
+          if constexpr (Twist) {
+            bool lim = false;
+            const double ms = jiang_twisting_torque(h[m.off_twisting], ws, m.chi, r_eff, c.kt, c.gt,
+                                                    m.mu_pp, fn, dt, lim);
+            tq_i += nrm * ms;
+            tq_j -= nrm * ms;
+          }
+        }
+        if constexpr (Bond) {
+          const double fb = bond_force(m.bond, rsum, -delta, vn, h[m.off_bond]);
+          force -= nrm * fb;
+        }
+        fi += force;
+        ti += tq_i;
+        double* fj = f + kForceComponents * j;
+        fj[0] -= force.x; fj[1] -= force.y; fj[2] -= force.z;
+        fj[3] += tq_j.x; fj[4] += tq_j.y; fj[5] += tq_j.z;
+      }
+      double* fo = f + kForceComponents * i;
+      fo[0] += fi.x; fo[1] += fi.y; fo[2] += fi.z;
+      fo[3] += ti.x; fo[4] += ti.y; fo[5] += ti.z;
+    }
+  }
+  if (bad != std::numeric_limits<std::size_t>::max())
+    diverged(bad, "overlap beyond " + format_number(cfg_.max_overlap) + " of the smaller radius");
+}
+
+template <RollingModel R, bool Twist>
+void System::wall_forces() {
+  const std::size_t n = p_.size();
+  const int nt = cfg_.threads;
+  const double dt = cfg_.timestep, g = cfg_.gravity;
+  const ContactModel& m = model_;
+  const auto ws = static_cast<std::size_t>(m.wall_stride);
+  const bool have_cone = cone_.has_value();
+  const ConeState cone = have_cone ? *cone_ : ConeState{};
+  const double cone_top = cone.tip.z + cone.geometry.top();
+  thread_cone_force_.assign(static_cast<std::size_t>(nt), Vec3{});
+  thread_cone_torque_.assign(static_cast<std::size_t>(nt), Vec3{});
+  std::size_t bad = std::numeric_limits<std::size_t>::max();
+  const double max_ov = cfg_.max_overlap;
+
+  // One wall contact (floor or cone) of particle i: normal `nrm` from the wall to the centre,
+  // overlap `delta`, lever from the centre to the contact point, wall velocity `vw`.
+  auto wall_contact = [&](std::size_t i, double* h, const Vec3& nrm, double delta, double lever,
+                          const Vec3& vw, double mu, Vec3& force, Vec3& torque) {
+    const double ri = p_.radius[i], mi = p_.mass[i];
+    const HertzCoefficients c = hertz_coefficients(m.elastic, m.xi, ri, mi, delta);
+    const Vec3 vi{p_.vx[i], p_.vy[i], p_.vz[i]};
+    const Vec3 wi{p_.wx[i], p_.wy[i], p_.wz[i]};
+    const Vec3 vr = vi - vw;
+    const double vn = dot(vr, nrm);
+    const Vec3 vt = vr - nrm * vn - cross(wi * lever, nrm);
+    const double fn = hertz_normal_force(c, delta, vn);
+    Vec3 s{h[0], h[1], h[2]};
+    bool sliding = false;
+    const Vec3 ft = tangential_force(s, vt, nrm, c.kt, c.gt, mu, fn, dt, sliding);
+    h[0] = s.x; h[1] = s.y; h[2] = s.z;
+    force = nrm * fn + ft;
+    torque = cross(nrm, ft) * (-lever);
+    const double wsn = dot(wi, nrm);
+    if constexpr (R != RollingModel::kNone) {
+      const Vec3 wr = wi - nrm * wsn;
+      double* hr = h + m.off_rolling;
+      Vec3 th{hr[0], hr[1], hr[2]};
+      bool lim = false;
+      Vec3 mr;
+      if constexpr (R == RollingModel::kJiang) {
+        mr = jiang_rolling_torque(th, wr, nrm, m.chi, ri, c.kn, c.gn, fn, dt, lim);
+      } else {
+        const double ii = 1.0 / inv_inertia_[i] + mi * ri * ri;
+        mr = epsd3_rolling_torque(th, wr, nrm, m.epsd3, ri, c.kn, ii, fn, dt, lim);
+      }
+      hr[0] = th.x; hr[1] = th.y; hr[2] = th.z;
+      torque += mr;
+    }
+    if constexpr (Twist) {
+      bool lim = false;
+      torque += nrm * jiang_twisting_torque(h[m.off_twisting], wsn, m.chi, ri, c.kt, c.gt, mu, fn,
+                                            dt, lim);
+    }
+  };
+
+#pragma omp parallel num_threads(nt) reduction(min : bad)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    Vec3 cf, ct;
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      double acc[kForceComponents] = {0, 0, 0, 0, 0, 0};
+      for (const auto& b : thread_buf_)
+        for (int k = 0; k < kForceComponents; ++k) acc[k] += b[kForceComponents * i + static_cast<std::size_t>(k)];
+      Vec3 f{acc[0], acc[1], acc[2] - p_.mass[i] * g};
+      Vec3 tq{acc[3], acc[4], acc[5]};
+      const double ri = p_.radius[i];
+      // floor z = 0
+      double* hf = &floor_hist_[i * ws];
+      const double zf = p_.z[i];
+      if (zf < ri) {
+        const double delta = ri - zf;
+        if (delta > max_ov * ri) bad = std::min(bad, i);
+        Vec3 fw, tw;
+        wall_contact(i, hf, Vec3{0.0, 0.0, 1.0}, delta, zf, Vec3{}, m.mu_floor, fw, tw);
+        f += fw;
+        tq += tw;
+      } else if (hf[0] != 0.0 || hf[1] != 0.0 || hf[2] != 0.0) {
+        for (std::size_t s = 0; s < ws; ++s) hf[s] = 0.0;
+      }
+      // cone
+      double* hc = &cone_hist_[i * ws];
+      bool touching = false;
+      if (have_cone && p_.z[i] - ri < cone_top) {
+        const Vec3 xi{p_.x[i], p_.y[i], p_.z[i]};
+        // nearest periodic image of the cone axis
+        const Vec3 tip{xi.x - wrap_delta(xi.x - cone.tip.x, cfg_.width_x),
+                       xi.y - wrap_delta(xi.y - cone.tip.y, cfg_.width_y), cone.tip.z};
+        const double dx = xi.x - tip.x, dy = xi.y - tip.y;
+        const double rr = cone.geometry.radius + ri;
+        if (dx * dx + dy * dy < rr * rr && p_.z[i] + ri > tip.z) {
+          const ConeDistance cd = cone_distance(cone.geometry, tip, xi);
+          if (cd.distance < ri) {
+            touching = true;
+            const double delta = ri - cd.distance;
+            if (delta > max_ov * ri) bad = std::min(bad, i);
+            Vec3 fw, tw;
+            wall_contact(i, hc, cd.normal, delta, cd.distance, cone.velocity, m.mu_cone, fw, tw);
+            f += fw;
+            tq += tw;
+            cf -= fw;
+            ct -= cross(cd.point - tip, fw) + tw;  // reaction torque about the tip (approx. for rolling)
+          }
+        }
+      }
+      if (!touching && (hc[0] != 0.0 || hc[1] != 0.0 || hc[2] != 0.0))
+        for (std::size_t s = 0; s < ws; ++s) hc[s] = 0.0;
+      p_.fx[i] = f.x; p_.fy[i] = f.y; p_.fz[i] = f.z;
+      p_.tx[i] = tq.x; p_.ty[i] = tq.y; p_.tz[i] = tq.z;
+      if (!std::isfinite(f.x + f.y + f.z + tq.x + tq.y + tq.z)) bad = std::min(bad, i);
+    }
+    thread_cone_force_[t] = cf;
+    thread_cone_torque_[t] = ct;
+  }
+  if (have_cone) {
+    Vec3 cf, ct;
+    for (std::size_t t = 0; t < thread_cone_force_.size(); ++t) {
+      cf += thread_cone_force_[t];
+      ct += thread_cone_torque_[t];
+    }
+    cone_->force = cf;
+    cone_->torque = ct;
+  }
+  if (bad != std::numeric_limits<std::size_t>::max())
+    diverged(bad, "non-finite force or wall overlap beyond " + format_number(cfg_.max_overlap) +
+                      " of its radius");
+}
+
+void System::compute_forces() {
+  if (needs_rebuild()) rebuild();
+  const bool tw = model_.twisting == TwistingModel::kJiang;
+  const bool bond = model_.cohesive;
+  auto run = [this](auto rolling_tag, auto twist_tag, auto bond_tag) {
+    constexpr RollingModel R = decltype(rolling_tag)::value;
+    constexpr bool T = decltype(twist_tag)::value;
+    constexpr bool B = decltype(bond_tag)::value;
+    pair_forces<R, T, B>();
+    wall_forces<R, T>();
+  };
+  using RN = std::integral_constant<RollingModel, RollingModel::kNone>;
+  using RJ = std::integral_constant<RollingModel, RollingModel::kJiang>;
+  using RE = std::integral_constant<RollingModel, RollingModel::kEpsd3>;
+  using T1 = std::true_type;
+  using F0 = std::false_type;
+  auto with_rolling = [&](auto r) {
+    if (tw) { if (bond) run(r, T1{}, T1{}); else run(r, T1{}, F0{}); }
+    else { if (bond) run(r, F0{}, T1{}); else run(r, F0{}, F0{}); }
+  };
+  switch (model_.rolling) {
+    case RollingModel::kNone: with_rolling(RN{}); break;
+    case RollingModel::kJiang: with_rolling(RJ{}); break;
+    case RollingModel::kEpsd3: with_rolling(RE{}); break;
+  }
+}
+
+void System::step() {
+  const std::size_t n = p_.size();
+  const double dt = cfg_.timestep, half = 0.5 * dt;
+  const double lx = cfg_.width_x, ly = cfg_.width_y;
+  // first half kick and drift
+#pragma omp parallel for num_threads(cfg_.threads) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = half * inv_mass_[i], b = half * inv_inertia_[i];
+    p_.vx[i] += a * p_.fx[i]; p_.vy[i] += a * p_.fy[i]; p_.vz[i] += a * p_.fz[i];
+    p_.wx[i] += b * p_.tx[i]; p_.wy[i] += b * p_.ty[i]; p_.wz[i] += b * p_.tz[i];
+    double x = p_.x[i] + dt * p_.vx[i];
+    double y = p_.y[i] + dt * p_.vy[i];
+    if (x < 0.0) x += lx; else if (x >= lx) x -= lx;
+    if (y < 0.0) y += ly; else if (y >= ly) y -= ly;
+    p_.x[i] = x; p_.y[i] = y;
+    p_.z[i] += dt * p_.vz[i];
+  }
+  if (cone_) cone_->tip += cone_->velocity * dt;
+  time_ += dt;
+  ++steps_;
+  compute_forces();
+  std::size_t bad = std::numeric_limits<std::size_t>::max();
+  constexpr double kMaxSpeed2 = kMaxSpeed * kMaxSpeed;
+#pragma omp parallel for num_threads(cfg_.threads) schedule(static) reduction(min : bad)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = half * inv_mass_[i], b = half * inv_inertia_[i];
+    p_.vx[i] += a * p_.fx[i]; p_.vy[i] += a * p_.fy[i]; p_.vz[i] += a * p_.fz[i];
+    p_.wx[i] += b * p_.tx[i]; p_.wy[i] += b * p_.ty[i]; p_.wz[i] += b * p_.tz[i];
+    const double v2 = p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i];
+    if (!(v2 < kMaxSpeed2)) bad = std::min(bad, i);
+  }
+  if (bad != std::numeric_limits<std::size_t>::max())
+    diverged(bad, "speed above " + format_number(kMaxSpeed) + " m/s (energy blow-up)");
+}
+
+void System::diverged(std::size_t i, const std::string& what) const {
+  throw ComputeError(
+      "run diverged at step " + std::to_string(steps_) + " (t = " + format_number(time_) +
+      " s): particle id " + std::to_string(p_.id[i]) + " at (" + format_number(p_.x[i] * 1e3) +
+      ", " + format_number(p_.y[i] * 1e3) + ", " + format_number(p_.z[i] * 1e3) + ") mm: " + what +
+      "; likely cause: time step dt = " + format_number(cfg_.timestep) +
+      " s too large for the contact stiffness (see run.rayleigh_fraction), or overlapping start "
+      "positions; the last good checkpoint is kept");
+}
+
+std::size_t System::contact_count() const {
+  std::size_t c = 0;
+  const auto stride = static_cast<std::size_t>(model_.stride);
+  for (std::size_t k = 0; k < nbr_j_.size(); ++k)
+    if (hist_[k * stride] != 0.0 || hist_[k * stride + 1] != 0.0 || hist_[k * stride + 2] != 0.0) ++c;
+  return c;
+}
+
+std::size_t System::memory_bytes() const {
+  std::size_t b = 0;
+  for (const auto* v : {&p_.x, &p_.y, &p_.z, &p_.vx, &p_.vy, &p_.vz, &p_.wx, &p_.wy, &p_.wz, &p_.fx,
+                        &p_.fy, &p_.fz, &p_.tx, &p_.ty, &p_.tz, &p_.radius, &p_.mass, &inv_mass_,
+                        &inv_inertia_, &x0_, &y0_, &z0_, &hist_, &floor_hist_, &cone_hist_})
+    b += v->capacity() * sizeof(double);
+  b += p_.id.capacity() * sizeof(std::int64_t);
+  b += (nbr_start_.capacity() + nbr_j_.capacity()) * sizeof(std::uint32_t);
+  for (const auto& t : thread_buf_) b += t.capacity() * sizeof(double);
+  return b;
+}
+
+double System::kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const double v2 = p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i];
+    const double w2 = p_.wx[i] * p_.wx[i] + p_.wy[i] * p_.wy[i] + p_.wz[i] * p_.wz[i];
+    e += 0.5 * p_.mass[i] * v2 + 0.5 * w2 / inv_inertia_[i];
+  }
+  return e;
+}
+
+double System::rms_speed() const {
+  if (p_.size() == 0) return 0.0;
+  double s = 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    s += p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i];
+  return std::sqrt(s / static_cast<double>(p_.size()));
+}
+
+double System::potential_energy() const {
+  // Gravity plus the Hertz elastic energy 8/15 E* sqrt(r*) delta^(5/2) of every contact.
+  double e = 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    e += p_.mass[i] * cfg_.gravity * p_.z[i];
+    if (p_.z[i] < p_.radius[i])
+      e += 8.0 / 15.0 * model_.elastic.e_eff * std::sqrt(p_.radius[i]) *
+           std::pow(p_.radius[i] - p_.z[i], 2.5);
+    for (std::uint32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k) {
+      const std::uint32_t j = nbr_j_[k];
+      const double dx = wrap_delta(p_.x[i] - p_.x[j], cfg_.width_x);
+      const double dy = wrap_delta(p_.y[i] - p_.y[j], cfg_.width_y);
+      const double dz = p_.z[i] - p_.z[j];
+      const double delta = p_.radius[i] + p_.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+      if (delta <= 0.0) continue;
+      const double r_eff = p_.radius[i] * p_.radius[j] / (p_.radius[i] + p_.radius[j]);
+      e += 8.0 / 15.0 * model_.elastic.e_eff * std::sqrt(r_eff) * std::pow(delta, 2.5);
+    }
+  }
+  return e;
+}
+
+void System::serialize(std::string& out) const {
+  put(out, time_);
+  put(out, steps_);
+  put(out, rebuilds_);
+  put(out, static_cast<std::uint8_t>(force_rebuild_));
+  for (const auto* v : {&p_.x, &p_.y, &p_.z, &p_.vx, &p_.vy, &p_.vz, &p_.wx, &p_.wy, &p_.wz, &p_.fx,
+                        &p_.fy, &p_.fz, &p_.tx, &p_.ty, &p_.tz, &p_.radius, &p_.mass, &inv_mass_,
+                        &inv_inertia_, &x0_, &y0_, &z0_, &hist_, &floor_hist_, &cone_hist_})
+    put_vec(out, *v);
+  put_vec(out, p_.id);
+  put_vec(out, nbr_start_);
+  put_vec(out, nbr_j_);
+  put(out, static_cast<std::uint8_t>(cone_.has_value()));
+  if (cone_) put(out, *cone_);
+}
+
+void System::deserialize(const std::string& in, std::size_t& pos) {
+  time_ = get<double>(in, pos);
+  steps_ = get<std::int64_t>(in, pos);
+  rebuilds_ = get<std::int64_t>(in, pos);
+  force_rebuild_ = get<std::uint8_t>(in, pos) != 0;
+  for (auto* v : {&p_.x, &p_.y, &p_.z, &p_.vx, &p_.vy, &p_.vz, &p_.wx, &p_.wy, &p_.wz, &p_.fx,
+                  &p_.fy, &p_.fz, &p_.tx, &p_.ty, &p_.tz, &p_.radius, &p_.mass, &inv_mass_,
+                  &inv_inertia_, &x0_, &y0_, &z0_, &hist_, &floor_hist_, &cone_hist_})
+    get_vec(in, pos, *v);
+  get_vec(in, pos, p_.id);
+  get_vec(in, pos, nbr_start_);
+  get_vec(in, pos, nbr_j_);
+  if (get<std::uint8_t>(in, pos) != 0) cone_ = get<ConeState>(in, pos);
+  else cone_.reset();
+  if (hist_.size() != nbr_j_.size() * static_cast<std::size_t>(model_.stride) ||
+      floor_hist_.size() != p_.size() * static_cast<std::size_t>(model_.wall_stride))
+    throw FileError("checkpoint was written with another contact model (history layout differs)");
+}
+
+}  // namespace granpen::dem

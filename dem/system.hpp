@@ -1,0 +1,174 @@
+#pragma once
+// The DEM system: particles in structure-of-arrays form, a periodic box in x and y with a
+// fixed floor at z = 0, an optional rigid cone moving at constant velocity, and the velocity
+// Verlet integrator. Pair forces run over a half neighbour list (Verlet list with skin) built
+// from a cell grid; particles are re-sorted by cell at every rebuild for locality. The
+// contact kernel is a template over the sub-model choices, chosen once per step (no virtual
+// call per contact). OpenMP threads accumulate into private force buffers that are summed in
+// a fixed order: results are deterministic for a given thread count.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dem/cone.hpp"
+#include "dem/contact_model.hpp"
+#include "dem/vec3.hpp"
+
+namespace granpen::dem {
+
+/// Particle state, structure of arrays. Index order changes at neighbour rebuilds; `id` is
+/// the stable identity.
+struct Particles {
+  std::vector<double> x, y, z, vx, vy, vz, wx, wy, wz;  // position, velocity, angular velocity
+  std::vector<double> fx, fy, fz, tx, ty, tz;           // force and torque of the last evaluation
+  std::vector<double> radius, mass;
+  std::vector<std::int64_t> id;
+
+  [[nodiscard]] std::size_t size() const { return x.size(); }
+  void resize(std::size_t n);
+  /// Appends a particle at rest.
+  void add(std::int64_t pid, double r, double m, const Vec3& pos);
+};
+
+struct SystemConfig {
+  double width_x = 0.0, width_y = 0.0;  // periodic lengths
+  double gravity = 0.0;                 // along -z
+  double timestep = 0.0;
+  double skin = 0.0;
+  double density = 0.0;                 // grain density (moments of inertia)
+  double max_overlap = 0.25;            // divergence bound (fraction of the smaller radius)
+  int threads = 1;
+};
+
+/// The moving cone and the force the layer exerts on it.
+struct ConeState {
+  ConeGeometry geometry;
+  Vec3 tip;
+  Vec3 velocity;
+  Vec3 force;   // force on the cone from the particles, last step
+  Vec3 torque;  // about the tip
+};
+
+class System {
+ public:
+  System(const SystemConfig& config, const ContactModel& model, Particles particles);
+
+  /// Replaces the contact model (e.g. packing -> material); histories are kept where the
+  /// layouts agree and reset otherwise.
+  void set_model(const ContactModel& model);
+  void set_cone(const ConeState& cone) { cone_ = cone; }
+  void clear_cone() { cone_.reset(); }
+
+  /// One velocity-Verlet step. Throws ComputeError when the state diverges (NaN, overlap
+  /// beyond the bound, runaway speed) naming the particle, the time and the likely cause.
+  void step();
+  /// Forces for the current state (done by the constructor; needed after edits).
+  void compute_forces();
+
+  /// Removes particles for which `remove(i)` is true (e.g. trim above the layer height).
+  template <class Pred>
+  std::size_t remove_if(Pred remove);
+
+  [[nodiscard]] const Particles& particles() const { return p_; }
+  [[nodiscard]] Particles& particles_mut() { return p_; }
+  [[nodiscard]] const std::optional<ConeState>& cone() const { return cone_; }
+  [[nodiscard]] const SystemConfig& config() const { return cfg_; }
+  [[nodiscard]] const ContactModel& model() const { return model_; }
+  [[nodiscard]] double time() const { return time_; }
+  [[nodiscard]] std::int64_t steps() const { return steps_; }
+  [[nodiscard]] std::int64_t rebuilds() const { return rebuilds_; }
+  [[nodiscard]] std::size_t pair_count() const { return nbr_j_.size(); }
+  [[nodiscard]] std::size_t contact_count() const;
+  /// Bytes held by the state, neighbour list and buffers (for the memory-per-particle figure).
+  [[nodiscard]] std::size_t memory_bytes() const;
+
+  [[nodiscard]] double kinetic_energy() const;      // translational + rotational
+  [[nodiscard]] double rms_speed() const;
+  [[nodiscard]] double potential_energy() const;    // gravity + elastic Hertz energy (contacts)
+
+  /// Writes / reads the complete dynamic state (bit-exact continuation).
+  void serialize(std::string& out) const;
+  void deserialize(const std::string& in, std::size_t& pos);
+
+ private:
+  template <RollingModel R, bool Twist, bool Bond>
+  void pair_forces();
+  template <RollingModel R, bool Twist>
+  void wall_forces();
+  void rebuild();
+  [[nodiscard]] bool needs_rebuild() const;
+  [[nodiscard]] double cutoff(double ri, double rj) const;
+  void diverged(std::size_t i, const std::string& what) const;
+
+  SystemConfig cfg_;
+  ContactModel model_;
+  Particles p_;
+  std::vector<double> inv_mass_, inv_inertia_;
+  std::vector<double> x0_, y0_, z0_;  // positions at the last rebuild
+  std::optional<ConeState> cone_;
+  double time_ = 0.0;
+  std::int64_t steps_ = 0;
+  std::int64_t rebuilds_ = 0;
+
+  // Half neighbour list (CSR: row i lists j > i) with one history record per pair.
+  std::vector<std::uint32_t> nbr_start_;
+  std::vector<std::uint32_t> nbr_j_;
+  std::vector<double> hist_;
+  // Wall histories: one record per particle for the floor and for the cone.
+  std::vector<double> floor_hist_, cone_hist_;
+  // Per-thread force/torque buffers (6 per particle) for threads 1..T-1; thread 0 writes p_.f*.
+  std::vector<std::vector<double>> thread_buf_;
+  std::vector<Vec3> thread_cone_force_, thread_cone_torque_;
+  bool force_rebuild_ = true;
+};
+
+template <class Pred>
+std::size_t System::remove_if(Pred remove) {
+  std::vector<std::size_t> keep;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (!remove(i)) keep.push_back(i);
+  const std::size_t removed = p_.size() - keep.size();
+  if (removed == 0) return 0;
+  auto compact = [&keep](auto& v, std::size_t stride) {
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    std::vector<T> out(keep.size() * stride);
+    for (std::size_t k = 0; k < keep.size(); ++k)
+      for (std::size_t s = 0; s < stride; ++s) out[k * stride + s] = v[keep[k] * stride + s];
+    v.swap(out);
+  };
+  for (auto* v : {&p_.x, &p_.y, &p_.z, &p_.vx, &p_.vy, &p_.vz, &p_.wx, &p_.wy, &p_.wz, &p_.fx,
+                  &p_.fy, &p_.fz, &p_.tx, &p_.ty, &p_.tz, &p_.radius, &p_.mass, &inv_mass_,
+                  &inv_inertia_, &x0_, &y0_, &z0_})
+    compact(*v, 1);
+  compact(p_.id, 1);
+  compact(floor_hist_, static_cast<std::size_t>(model_.wall_stride));
+  compact(cone_hist_, static_cast<std::size_t>(model_.wall_stride));
+  // Pair histories of removed particles are dropped: rebuild from scratch (no contact history
+  // is lost for surviving pairs because they are re-found by identity below).
+  std::vector<std::int64_t> new_index(removed + keep.size(), -1);
+  for (std::size_t k = 0; k < keep.size(); ++k) new_index[keep[k]] = static_cast<std::int64_t>(k);
+  std::vector<std::uint32_t> start(keep.size() + 1, 0);
+  std::vector<std::uint32_t> js;
+  std::vector<double> hs;
+  const auto stride = static_cast<std::size_t>(model_.stride);
+  for (std::size_t i = 0; i + 1 < nbr_start_.size(); ++i) {
+    if (new_index[i] >= 0) start[static_cast<std::size_t>(new_index[i])] = static_cast<std::uint32_t>(js.size());
+    if (new_index[i] < 0) continue;
+    for (std::uint32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k) {
+      if (new_index[nbr_j_[k]] < 0) continue;
+      js.push_back(static_cast<std::uint32_t>(new_index[nbr_j_[k]]));
+      hs.insert(hs.end(), hist_.begin() + static_cast<std::ptrdiff_t>(k * stride),
+                hist_.begin() + static_cast<std::ptrdiff_t>((k + 1) * stride));
+    }
+  }
+  start[keep.size()] = static_cast<std::uint32_t>(js.size());
+  // rows of kept particles are consecutive in old order, so `start` is monotone.
+  nbr_start_.swap(start);
+  nbr_j_.swap(js);
+  hist_.swap(hs);
+  force_rebuild_ = true;
+  return removed;
+}
+
+}  // namespace granpen::dem
