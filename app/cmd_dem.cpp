@@ -1,0 +1,148 @@
+// `granpen dem`: the DEM engine. Nested subcommands:
+//   pack CASE.toml            random insertion, settling, switch, relax, trim -> layer.dump
+//   penetrate CASE.toml --layer L   cone penetration -> force_depth.csv, summary.json
+//   import DUMP               statistics of a LIGGGHTS/LAMMPS dump (+ VTP for ParaView)
+//   repose CASE.toml          (not implemented yet: says so and exits non-zero)
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include <omp.h>
+
+#include "app/command.hpp"
+#include "app/options.hpp"
+#include "core/error.hpp"
+#include "dem/case.hpp"
+#include "dem/layer.hpp"
+#include "dem/workflow.hpp"
+
+namespace granpen::app {
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+const ParamSpec kDepth{"stop_depth", "stop depth", Dimension::kLength, "mm", Range::positive(),
+                       std::nullopt, "stop at this tip depth below the free surface"};
+
+struct DemOptions {
+  std::string case_file, layer, out = ".", resume, dump;
+  int threads = 0;
+  std::optional<double> depth;
+  bool quiet = false;
+};
+
+dem::RunControl control(const DemOptions& o) {
+  dem::RunControl ctl;
+  ctl.threads = o.threads > 0 ? o.threads : omp_get_max_threads();
+  std::filesystem::create_directories(o.out);
+  ctl.out_dir = o.out;
+  ctl.stop_requested = [] { return g_stop.load(); };
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  if (!o.quiet && isatty(fileno(stderr))) {
+    ctl.progress = [](const dem::Progress& p) {
+      std::fprintf(stderr, "\r%s: %lld/%lld steps, %.0f steps/s, %zu particles, ETA %.0f s   ",
+                   p.phase.c_str(), static_cast<long long>(p.done), static_cast<long long>(p.total),
+                   p.steps_per_second, p.particles, p.eta_seconds);
+      std::fflush(stderr);
+    };
+  }
+  return ctl;
+}
+
+dem::DemCase load(const DemOptions& o) {
+  dem::DemCase c = dem::load_case(o.case_file);
+  for (const auto& w : c.warnings) std::cerr << "granpen dem: warning: " << w << "\n";
+  return c;
+}
+
+int run_pack(const DemOptions& o) {
+  const dem::DemCase c = load(o);
+  const auto ctl = control(o);
+  const dem::PackResult r = dem::pack(c, ctl);
+  if (ctl.progress) std::cerr << "\n";
+  std::cout << "inserted " << r.inserted << ", kept " << r.kept << " particles\n"
+            << "packing fraction " << r.stats.packing_fraction << ", free surface "
+            << r.stats.free_surface * 1e3 << " mm\n"
+            << r.steps << " steps (" << r.simulated_time << " s simulated) in " << r.wall_seconds
+            << " s\nlayer: " << r.layer_file.string() << "\n";
+  return kExitOk;
+}
+
+int run_penetrate(const DemOptions& o) {
+  const dem::DemCase c = load(o);
+  if (o.layer.empty()) throw InputError("--layer FILE (a layer dump from `granpen dem pack` or LIGGGHTS) is required");
+  const dem::Layer layer = dem::read_dump(o.layer);
+  const auto ctl = control(o);
+  dem::PenetrateOptions opt;
+  opt.stop_depth = o.depth;
+  if (!o.resume.empty()) opt.resume_dir = o.resume;
+  const dem::PenetrateResult r = dem::penetrate(c, layer, ctl, opt);
+  if (ctl.progress) std::cerr << "\n";
+  if (r.interrupted) {
+    std::cerr << "granpen dem penetrate: interrupted after " << r.steps
+              << " steps; checkpoint written, continue with --resume " << o.out << "\n";
+    return kExitInterrupted;
+  }
+  std::cout << r.particles << " particles, " << r.steps << " steps in " << r.wall_seconds << " s ("
+            << r.particle_steps_per_second << " particle-steps/s)\n";
+  if (!r.rows.empty())
+    std::cout << "final depth " << r.rows.back().depth * 1e3 << " mm, F_z " << r.rows.back().fz << " N\n";
+  std::cout << "wrote " << (std::filesystem::path(o.out) / "force_depth.csv").string() << "\n";
+  return kExitOk;
+}
+
+int run_import(const DemOptions& o) {
+  const dem::Layer layer = dem::read_dump(o.dump);
+  const dem::Particles p = dem::particles_from_layer(layer, 1.0);
+  const dem::LayerStats s = dem::layer_stats(p, layer.width_x, layer.width_y);
+  std::filesystem::create_directories(o.out);
+  dem::write_vtp(std::filesystem::path(o.out) / "layer.vtp", p);
+  std::cout << p.size() << " particles, box " << layer.width_x * 1e3 << " x " << layer.width_y * 1e3
+            << " mm\npacking fraction " << s.packing_fraction << ", free surface "
+            << s.free_surface * 1e3 << " mm, top " << s.top * 1e3 << " mm\nwrote "
+            << (std::filesystem::path(o.out) / "layer.vtp").string() << "\n";
+  return kExitOk;
+}
+
+const Registration reg{"dem", 40, [](CLI::App& parent) -> Runner {
+  auto* sub = parent.add_subcommand("dem", "discrete-element engine: pack a layer, push the cone");
+  sub->require_subcommand(1);
+  auto o = std::make_shared<DemOptions>();
+  auto common = [o](CLI::App* s) {
+    s->add_option("--out,-o", o->out, "output folder (created if missing)");
+    s->add_option("--threads", o->threads, "OpenMP threads (default: all)");
+    s->add_flag("--quiet", o->quiet, "no progress line");
+  };
+  auto* pk = sub->add_subcommand("pack", "random insertion, settling, relax, trim (section 2.3)");
+  pk->add_option("case", o->case_file, "DEM case TOML (docs/dem-case.md)")->required();
+  common(pk);
+  auto* pe = sub->add_subcommand("penetrate", "cone penetration at constant speed");
+  pe->add_option("case", o->case_file, "DEM case TOML (docs/dem-case.md)")->required();
+  pe->add_option("--layer", o->layer, "layer dump (granpen dem pack or LIGGGHTS: id type radius x y z)");
+  pe->add_option("--resume", o->resume, "continue the run checkpointed in this folder");
+  add_quantity(pe, "--depth", o->depth, kDepth);
+  common(pe);
+  auto* im = sub->add_subcommand("import", "read a LIGGGHTS/LAMMPS dump: statistics and VTP");
+  im->add_option("dump", o->dump, "text dump with columns id type radius x y z")->required();
+  im->add_option("--out,-o", o->out, "output folder");
+  auto* rp = sub->add_subcommand("repose", "sand-pile angle of repose (Fig. 3): not implemented yet");
+  rp->add_option("case", o->case_file, "DEM case TOML")->required();
+  return [o, pk, pe, im, rp]() -> int {
+    if (pk->parsed()) return run_pack(*o);
+    if (pe->parsed()) return run_penetrate(*o);
+    if (im->parsed()) return run_import(*o);
+    if (rp->parsed())
+      throw ComputeError("dem repose is not implemented yet (see docs/dem.md)");
+    return kExitInputError;
+  };
+}};
+
+}  // namespace
+}  // namespace granpen::app

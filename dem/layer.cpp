@@ -1,0 +1,160 @@
+#include "dem/layer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+
+namespace granpen::dem {
+
+Layer read_dump(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw FileError("cannot open dump " + path.string());
+  Layer layer;
+  std::string line;
+  std::size_t lineno = 0;
+  auto fail = [&](const std::string& why) {
+    throw FileError(path.string() + ":" + std::to_string(lineno) + ": " + why);
+  };
+  bool have_box = false, have_atoms = false;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.rfind("ITEM: BOX BOUNDS", 0) == 0) {
+      double lo[3], hi[3];
+      for (int d = 0; d < 3; ++d) {
+        if (!std::getline(in, line)) fail("box bounds end early");
+        ++lineno;
+        std::istringstream ss(line);
+        if (!(ss >> lo[d] >> hi[d])) fail("expected two numbers for the box bounds");
+      }
+      if (std::abs(lo[0]) > 1e-12 || std::abs(lo[1]) > 1e-12)
+        fail("box must start at x = y = 0 (granpen's periodic box is [0, Lx) x [0, Ly))");
+      layer.width_x = hi[0] - lo[0];
+      layer.width_y = hi[1] - lo[1];
+      have_box = true;
+    } else if (line.rfind("ITEM: NUMBER OF ATOMS", 0) == 0) {
+      std::getline(in, line);
+      ++lineno;
+    } else if (line.rfind("ITEM: ATOMS", 0) == 0) {
+      std::istringstream hs(line.substr(11));
+      std::vector<std::string> cols;
+      for (std::string c; hs >> c;) cols.push_back(c);
+      auto col = [&](const std::string& name) {
+        auto it = std::find(cols.begin(), cols.end(), name);
+        if (it == cols.end()) fail("dump has no column '" + name + "'");
+        return static_cast<std::size_t>(it - cols.begin());
+      };
+      const std::size_t ci = col("id"), cr = col("radius"), cx = col("x"), cy = col("y"), cz = col("z");
+      layer.id.clear(); layer.radius.clear(); layer.x.clear(); layer.y.clear(); layer.z.clear();
+      std::vector<double> v(cols.size());
+      while (in.peek() != EOF && in.peek() != 'I') {
+        std::getline(in, line);
+        ++lineno;
+        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        std::istringstream ss(line);
+        for (auto& x : v)
+          if (!(ss >> x)) fail("expected " + std::to_string(cols.size()) + " numbers");
+        if (!(v[cr] > 0.0) || !std::isfinite(v[cx] + v[cy] + v[cz])) fail("bad radius or position");
+        layer.id.push_back(static_cast<std::int64_t>(v[ci]));
+        layer.radius.push_back(v[cr]);
+        layer.x.push_back(v[cx]);
+        layer.y.push_back(v[cy]);
+        layer.z.push_back(v[cz]);
+      }
+      have_atoms = true;
+    }
+  }
+  if (!have_box) throw FileError(path.string() + ": no 'ITEM: BOX BOUNDS' section");
+  if (!have_atoms || layer.id.empty()) throw FileError(path.string() + ": no atoms");
+  return layer;
+}
+
+void write_dump(const std::filesystem::path& path, const Particles& p, double width_x,
+                double width_y, double height, std::int64_t step) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "ITEM: TIMESTEP\n" << step << "\nITEM: NUMBER OF ATOMS\n" << p.size()
+      << "\nITEM: BOX BOUNDS pp pp ff\n0 " << width_x << "\n0 " << width_y << "\n0 " << height
+      << "\nITEM: ATOMS id type radius x y z\n";
+  std::vector<std::size_t> order(p.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&p](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+  for (std::size_t i : order)
+    out << p.id[i] << " 1 " << p.radius[i] << " " << p.x[i] << " " << p.y[i] << " " << p.z[i] << "\n";
+  write_file_atomic(path, out.str());
+}
+
+Particles particles_from_layer(const Layer& layer, double density) {
+  Particles p;
+  for (std::size_t k = 0; k < layer.id.size(); ++k) {
+    const double r = layer.radius[k];
+    p.add(layer.id[k], r, density * 4.0 / 3.0 * std::numbers::pi * r * r * r,
+          {layer.x[k], layer.y[k], layer.z[k]});
+  }
+  return p;
+}
+
+void write_vtp(const std::filesystem::path& path, const Particles& p) {
+  std::ostringstream o;
+  o.precision(9);
+  const std::size_t n = p.size();
+  o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+    << "<PolyData>\n<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
+    << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n<PointData Scalars=\"radius\">\n"
+    << "<DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) o << p.radius[i] << "\n";
+  o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"id\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) o << p.id[i] << "\n";
+  o << "</DataArray>\n<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) o << p.vx[i] << " " << p.vy[i] << " " << p.vz[i] << "\n";
+  o << "</DataArray>\n</PointData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) o << p.x[i] << " " << p.y[i] << " " << p.z[i] << "\n";
+  o << "</DataArray>\n</Points>\n<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) o << i << "\n";
+  o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) o << i + 1 << "\n";
+  o << "</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  write_file_atomic(path, o.str());
+}
+
+LayerStats layer_stats(const Particles& p, double width_x, double width_y) {
+  constexpr double kSlab = 2.0e-4;  // dz of the shared benchmark's analyze.py
+  LayerStats s;
+  if (p.size() == 0) return s;
+  double zc_max = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    s.top = std::max(s.top, p.z[i] + p.radius[i]);
+    zc_max = std::max(zc_max, p.z[i]);
+  }
+  const auto nslab = static_cast<std::size_t>(std::ceil(s.top / kSlab)) + 1;
+  std::vector<double> vol(nslab, 0.0);
+  auto cap = [](double r, double u) { return r * r * u - u * u * u / 3.0; };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double r = p.radius[i], zc = p.z[i];
+    const auto k0 = static_cast<std::size_t>(std::max(0.0, std::floor((zc - r) / kSlab)));
+    const auto k1 = std::min(nslab - 1, static_cast<std::size_t>(std::max(0.0, std::floor((zc + r) / kSlab))));
+    for (std::size_t k = k0; k <= k1; ++k) {
+      const double a = static_cast<double>(k) * kSlab, b = a + kSlab;
+      const double u1 = std::clamp(a - zc, -r, r), u2 = std::clamp(b - zc, -r, r);
+      vol[k] += std::numbers::pi * (cap(r, u2) - cap(r, u1));
+    }
+  }
+  const double slab_volume = width_x * width_y * kSlab;
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t k = 0; k < nslab; ++k) {
+    const double mid = (static_cast<double>(k) + 0.5) * kSlab;
+    if (mid > 0.2 * zc_max && mid < 0.8 * zc_max) { sum += vol[k] / slab_volume; ++count; }
+  }
+  s.packing_fraction = count > 0 ? sum / count : 0.0;
+  for (std::size_t k = 0; k < nslab; ++k)
+    if (vol[k] / slab_volume >= 0.5 * s.packing_fraction)
+      s.free_surface = (static_cast<double>(k) + 0.5) * kSlab + 0.5 * kSlab;
+  return s;
+}
+
+}  // namespace granpen::dem

@@ -1,0 +1,444 @@
+#include "dem/workflow.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+#include <numeric>
+
+#include "core/atomic_file.hpp"
+#include "core/citations.hpp"
+#include "core/csv.hpp"
+#include "core/error.hpp"
+#include "core/version.hpp"
+
+namespace granpen::dem {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kProgressEvery = 1.0;          // [s] wall time between progress reports
+constexpr double kInsertionMargin = 1.08;       // extra grains inserted, removed by the trim
+constexpr int kInsertionAttempts = 100000;        // tries per grain (as LIGGGHTS insert/pack)
+constexpr double kRestCheckEvery = 2.0e-3;      // [s] simulated time between rest checks
+constexpr char kCheckpointMagic[] = "GRANPEN-DEM-CHECKPOINT";
+
+/// splitmix64: a small, portable, seedable generator (same stream on every platform).
+struct Rng {
+  std::uint64_t s;
+  std::uint64_t next() {
+    std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+};
+
+class Reporter {
+ public:
+  Reporter(const RunControl& ctl, std::string phase, std::int64_t total, std::int64_t done0)
+      : ctl_(ctl), phase_(std::move(phase)), total_(total), done0_(done0), t0_(Clock::now()),
+        last_(t0_) {}
+  void tick(std::int64_t done, std::size_t n, bool force = false) {
+    if (!ctl_.progress) return;
+    const auto now = Clock::now();
+    if (!force && std::chrono::duration<double>(now - last_).count() < kProgressEvery) return;
+    last_ = now;
+    const double el = std::chrono::duration<double>(now - t0_).count();
+    Progress p;
+    p.phase = phase_;
+    p.done = done;
+    p.total = total_;
+    p.particles = n;
+    p.steps_per_second = el > 0.0 ? static_cast<double>(done - done0_) / el : 0.0;
+    p.eta_seconds = p.steps_per_second > 0.0 ? static_cast<double>(total_ - done) / p.steps_per_second : 0.0;
+    ctl_.progress(p);
+  }
+
+ private:
+  const RunControl& ctl_;
+  std::string phase_;
+  std::int64_t total_, done0_;
+  Clock::time_point t0_, last_;
+};
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+nlohmann::json case_json(const DemCase& c, const ContactModel& m) {
+  return {{"name", c.name},
+          {"source", c.source.string()},
+          {"material", c.material.name},
+          {"contact_model", m.describe()},
+          {"youngs_modulus_Pa", c.contact.youngs_modulus},
+          {"poisson_ratio", c.contact.poisson_ratio},
+          {"restitution", c.contact.restitution},
+          {"friction_pp", c.contact.friction_pp},
+          {"friction_floor", c.contact.friction_floor},
+          {"friction_cone", c.contact.friction_cone},
+          {"chi", c.contact.chi},
+          {"cohesion_Pa", c.contact.cohesion},
+          {"diameters_m", c.particles.diameters},
+          {"mix_ratio", c.particles.mix_ratio},
+          {"box_m", {c.box.width_x, c.box.width_y}},
+          {"layer_height_m", c.box.layer_height},
+          {"cone", {{"half_angle_deg", c.cone.half_angle * 180.0 / std::numbers::pi},
+                    {"radius_m", c.cone.radius},
+                    {"speed_m_per_s", c.cone.speed},
+                    {"shaft_length_m", c.cone.shaft_length},
+                    {"stop_depth_m", c.cone.final_depth()}}},
+          {"timestep_s", c.run.timestep},
+          {"timestep_over_rayleigh", c.run.rayleigh_fraction},
+          {"gravity_m_per_s2", c.run.gravity}};
+}
+
+/// Runs until the bed is at rest (rms speed below the threshold) after at least `min_time`.
+void settle(System& sys, const DemCase& c, const RunControl& ctl, const std::string& phase,
+            double min_time) {
+  const double dt = c.run.timestep;
+  const auto check = std::max<std::int64_t>(1, std::llround(kRestCheckEvery / dt));
+  const auto min_steps = std::llround(min_time / dt);
+  const auto max_steps = std::llround(c.pack.max_time / dt);
+  Reporter rep(ctl, phase, max_steps, 0);
+  for (std::int64_t k = 1; k <= max_steps; ++k) {
+    sys.step();
+    rep.tick(k, sys.particles().size());
+    if (k % check == 0 && k >= min_steps && sys.rms_speed() < c.pack.rest_velocity) return;
+  }
+  throw ComputeError(phase + ": the bed is not at rest after " + format_number(c.pack.max_time) +
+                     " s (rms speed " + format_number(sys.rms_speed() * 1e3) +
+                     " mm/s > pack.rest_velocity " + format_number(c.pack.rest_velocity * 1e3) +
+                     " mm/s); raise pack.max_time or pack.rest_velocity");
+}
+
+}  // namespace
+
+SystemConfig system_config(const DemCase& c, int threads) {
+  SystemConfig s;
+  s.width_x = c.box.width_x;
+  s.width_y = c.box.width_y;
+  s.gravity = c.run.gravity;
+  s.timestep = c.run.timestep;
+  s.skin = c.run.skin;
+  s.density = c.particles.density;
+  s.max_overlap = c.run.max_overlap;
+  s.threads = threads;
+  return s;
+}
+
+ContactModel material_model(const DemCase& c) { return ContactModel::from_spec(c.contact); }
+
+ContactModel packing_model(const DemCase& c) {
+  ContactSpec s = c.contact;
+  s.friction_pp = s.friction_floor = c.pack.friction;
+  s.chi = c.pack.chi;
+  s.epsd3_mu_r = 0.525 * c.pack.chi;  // Jiang's limit with the packing chi
+  s.cohesion = 0.0;
+  return ContactModel::from_spec(s);
+}
+
+Particles random_insertion(const DemCase& c, std::size_t count, double height, std::uint64_t seed) {
+  const auto& ps = c.particles;
+  const double wsum = std::accumulate(ps.mix_ratio.begin(), ps.mix_ratio.end(), 0.0);
+  std::vector<double> radii;
+  for (std::size_t k = 0; k < ps.diameters.size(); ++k) {
+    const auto nk = static_cast<std::size_t>(std::llround(static_cast<double>(count) * ps.mix_ratio[k] / wsum));
+    radii.insert(radii.end(), nk, 0.5 * ps.diameters[k]);
+  }
+  Rng rng{seed};
+  for (std::size_t i = radii.size(); i > 1; --i)  // Fisher-Yates
+    std::swap(radii[i - 1], radii[static_cast<std::size_t>(rng.next() % i)]);
+  const double lx = c.box.width_x, ly = c.box.width_y;
+  const double cell = ps.max_diameter();
+  const auto nx = std::max<std::size_t>(1, static_cast<std::size_t>(lx / cell));
+  const auto ny = std::max<std::size_t>(1, static_cast<std::size_t>(ly / cell));
+  const auto nz = std::max<std::size_t>(1, static_cast<std::size_t>(height / cell));
+  std::vector<std::vector<std::uint32_t>> grid(nx * ny * nz);
+  Particles p;
+  auto cell_index = [&](double x, double y, double z, std::ptrdiff_t& ix, std::ptrdiff_t& iy, std::ptrdiff_t& iz) {
+    ix = std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(x / lx * static_cast<double>(nx)), static_cast<std::ptrdiff_t>(nx) - 1);
+    iy = std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(y / ly * static_cast<double>(ny)), static_cast<std::ptrdiff_t>(ny) - 1);
+    iz = std::clamp<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(z / height * static_cast<double>(nz)), 0, static_cast<std::ptrdiff_t>(nz) - 1);
+  };
+  for (double r : radii) {
+    bool placed = false;
+    for (int attempt = 0; attempt < kInsertionAttempts && !placed; ++attempt) {
+      const double x = rng.uniform() * lx, y = rng.uniform() * ly;
+      const double z = r + rng.uniform() * (height - 2.0 * r);
+      std::ptrdiff_t ix, iy, iz;
+      cell_index(x, y, z, ix, iy, iz);
+      bool overlap = false;
+      for (std::ptrdiff_t dz = -1; dz <= 1 && !overlap; ++dz) {
+        const std::ptrdiff_t jz = iz + dz;
+        if (jz < 0 || jz >= static_cast<std::ptrdiff_t>(nz)) continue;
+        for (std::ptrdiff_t dy = -1; dy <= 1 && !overlap; ++dy)
+          for (std::ptrdiff_t dx = -1; dx <= 1 && !overlap; ++dx) {
+            const auto jx = static_cast<std::size_t>((ix + dx + static_cast<std::ptrdiff_t>(nx)) % static_cast<std::ptrdiff_t>(nx));
+            const auto jy = static_cast<std::size_t>((iy + dy + static_cast<std::ptrdiff_t>(ny)) % static_cast<std::ptrdiff_t>(ny));
+            for (std::uint32_t j : grid[(static_cast<std::size_t>(jz) * ny + jy) * nx + jx]) {
+              double ddx = x - p.x[j], ddy = y - p.y[j];
+              ddx -= lx * std::round(ddx / lx);
+              ddy -= ly * std::round(ddy / ly);
+              const double ddz = z - p.z[j], rs = r + p.radius[j];
+              if (ddx * ddx + ddy * ddy + ddz * ddz < rs * rs) { overlap = true; break; }
+            }
+          }
+      }
+      if (overlap) continue;
+      placed = true;
+      grid[(static_cast<std::size_t>(iz) * ny + static_cast<std::size_t>(iy)) * nx + static_cast<std::size_t>(ix)]
+          .push_back(static_cast<std::uint32_t>(p.size()));
+      p.add(static_cast<std::int64_t>(p.size()) + 1, r,
+            ps.density * 4.0 / 3.0 * std::numbers::pi * r * r * r, {x, y, z});
+    }
+    if (!placed)
+      throw InputError("random insertion: no room for grain " + std::to_string(p.size() + 1) + " of " +
+                       std::to_string(radii.size()) + " below " + format_number(height * 1e3) +
+                       " mm after " + std::to_string(kInsertionAttempts) +
+                       " attempts; raise box.height or lower pack.insert_fraction");
+  }
+  return p;
+}
+
+PackResult pack(const DemCase& c, const RunControl& ctl) {
+  const auto t0 = Clock::now();
+  PackResult res;
+  const auto& ps = c.particles;
+  const double wsum = std::accumulate(ps.mix_ratio.begin(), ps.mix_ratio.end(), 0.0);
+  double mean_volume = 0.0;
+  for (std::size_t k = 0; k < ps.diameters.size(); ++k)
+    mean_volume += ps.mix_ratio[k] / wsum * std::numbers::pi / 6.0 * std::pow(ps.diameters[k], 3);
+  const auto count = static_cast<std::size_t>(std::llround(
+      kInsertionMargin * c.pack.target_fraction * c.box.width_x * c.box.width_y * c.box.layer_height / mean_volume));
+  Particles p = random_insertion(c, count, c.box.height, c.pack.seed);
+  res.inserted = p.size();
+
+  System sys(system_config(c, ctl.threads), packing_model(c), std::move(p));
+  settle(sys, c, ctl, "pack: settle", 0.0);
+  sys.set_model(material_model(c));
+  settle(sys, c, ctl, "pack: relax", c.pack.min_relax_time);
+  const double h = c.box.layer_height;
+  sys.remove_if([&sys, h](std::size_t i) { return sys.particles().z[i] > h; });
+  sys.compute_forces();
+  settle(sys, c, ctl, "pack: relax after trim", c.pack.min_relax_time);
+
+  res.kept = sys.particles().size();
+  res.stats = layer_stats(sys.particles(), c.box.width_x, c.box.width_y);
+  res.simulated_time = sys.time();
+  res.steps = sys.steps();
+  res.wall_seconds = seconds_since(t0);
+  res.layer_file = ctl.out_dir / "layer.dump";
+  write_dump(res.layer_file, sys.particles(), c.box.width_x, c.box.width_y, c.box.height, sys.steps());
+  write_vtp(ctl.out_dir / "layer.vtp", sys.particles());
+  res.summary = {{"version", kVersion},
+                 {"citations", citations_json(material_model(c).citations())},
+                 {"command", "dem pack"},
+                 {"case", case_json(c, material_model(c))},
+                 {"threads", ctl.threads},
+                 {"inserted", res.inserted},
+                 {"kept", res.kept},
+                 {"packing_fraction", res.stats.packing_fraction},
+                 {"free_surface_m", res.stats.free_surface},
+                 {"top_m", res.stats.top},
+                 {"simulated_time_s", res.simulated_time},
+                 {"steps", res.steps},
+                 {"wall_s", res.wall_seconds},
+                 {"warnings", c.warnings},
+                 {"layer_file", res.layer_file.string()}};
+  write_file_atomic(ctl.out_dir / "summary.json", res.summary.dump(2) + "\n");
+  return res;
+}
+
+namespace {
+
+struct PenetrateState {
+  double free_surface = 0.0;
+  std::int64_t relax_steps = 0, total_steps = 0, row_steps = 0, done = 0;
+  double sum_fx = 0.0, sum_fy = 0.0, sum_fz = 0.0;
+  std::int64_t samples = 0;
+  std::vector<ForceRow> rows;
+};
+
+std::string fingerprint(const DemCase& c, std::size_t n) {
+  return c.name + "|" + std::to_string(n) + "|" + format_number(c.run.timestep) + "|" +
+         material_model(c).describe() + "|" + format_number(c.cone.radius) + "|" +
+         format_number(c.cone.half_angle) + "|" + format_number(c.cone.speed);
+}
+
+void write_checkpoint(const std::filesystem::path& path, const DemCase& c, const System& sys,
+                      const PenetrateState& st) {
+  std::string out(kCheckpointMagic);
+  out.push_back('\0');
+  auto put = [&out](const auto& v) { out.append(reinterpret_cast<const char*>(&v), sizeof(v)); };
+  put(kCheckpointVersion);
+  const std::string fp = fingerprint(c, sys.particles().size());
+  put(static_cast<std::uint64_t>(fp.size()));
+  out += fp;
+  put(st.free_surface); put(st.relax_steps); put(st.total_steps); put(st.row_steps); put(st.done);
+  put(st.sum_fx); put(st.sum_fy); put(st.sum_fz); put(st.samples);
+  put(static_cast<std::uint64_t>(st.rows.size()));
+  for (const auto& r : st.rows) put(r);
+  sys.serialize(out);
+  write_file_atomic(path, out);
+}
+
+void read_checkpoint(const std::filesystem::path& path, const DemCase& c, System& sys,
+                     PenetrateState& st) {
+  const std::string in = read_text_file(path);
+  std::size_t pos = 0;
+  const std::string magic(kCheckpointMagic);
+  if (in.size() < magic.size() + 1 || in.compare(0, magic.size(), magic) != 0)
+    throw FileError(path.string() + ": not a granpen DEM checkpoint");
+  pos = magic.size() + 1;
+  auto get = [&](auto& v) {
+    if (pos + sizeof(v) > in.size()) throw FileError(path.string() + ": checkpoint is truncated");
+    std::memcpy(&v, in.data() + pos, sizeof(v));
+    pos += sizeof(v);
+  };
+  std::uint32_t version = 0;
+  get(version);
+  if (version != kCheckpointVersion)
+    throw FileError(path.string() + ": checkpoint version " + std::to_string(version) +
+                    ", this granpen reads version " + std::to_string(kCheckpointVersion));
+  std::uint64_t len = 0;
+  get(len);
+  if (pos + len > in.size()) throw FileError(path.string() + ": checkpoint is truncated");
+  const std::string fp = in.substr(pos, len);
+  pos += len;
+  get(st.free_surface); get(st.relax_steps); get(st.total_steps); get(st.row_steps); get(st.done);
+  get(st.sum_fx); get(st.sum_fy); get(st.sum_fz); get(st.samples);
+  std::uint64_t nrows = 0;
+  get(nrows);
+  st.rows.resize(nrows);
+  for (auto& r : st.rows) get(r);
+  sys.deserialize(in, pos);
+  if (fp != fingerprint(c, sys.particles().size()))
+    throw InputError(path.string() + ": checkpoint belongs to another case or layer (" + fp + ")");
+}
+
+void write_rows(const std::filesystem::path& path, const std::vector<ForceRow>& rows) {
+  Table t;
+  t.names = {"depth_m", "F_z_N", "F_x_N", "F_y_N", "time_s"};
+  t.columns.assign(5, {});
+  for (const auto& r : rows) {
+    t.columns[0].push_back(r.depth);
+    t.columns[1].push_back(r.fz);
+    t.columns[2].push_back(r.fx);
+    t.columns[3].push_back(r.fy);
+    t.columns[4].push_back(r.time);
+  }
+  write_csv(path, t);
+}
+
+}  // namespace
+
+PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl& ctl,
+                          const PenetrateOptions& opt) {
+  const auto t0 = Clock::now();
+  if (std::abs(layer.width_x - c.box.width_x) > 1e-9 || std::abs(layer.width_y - c.box.width_y) > 1e-9)
+    throw InputError("layer box " + format_number(layer.width_x * 1e3) + " x " +
+                     format_number(layer.width_y * 1e3) + " mm differs from the case's box.width_x/y " +
+                     format_number(c.box.width_x * 1e3) + " x " + format_number(c.box.width_y * 1e3) + " mm");
+  const ContactModel model = material_model(c);
+  System sys(system_config(c, ctl.threads), model, particles_from_layer(layer, c.particles.density));
+  PenetrateState st;
+  const double dt = c.run.timestep;
+  const double stop = opt.stop_depth.value_or(c.cone.final_depth());
+  const double travel_per_step = c.cone.speed * dt;
+  ConeGeometry geom{c.cone.half_angle, c.cone.radius, c.cone.shaft_length};
+  if (opt.resume_dir) {
+    read_checkpoint(*opt.resume_dir / "checkpoint.bin", c, sys, st);
+  } else {
+    st.free_surface = layer_stats(sys.particles(), c.box.width_x, c.box.width_y).free_surface;
+    st.relax_steps = std::llround(c.cone.relax_time / dt);
+    st.total_steps = st.relax_steps + static_cast<std::int64_t>(std::ceil((c.cone.gap + stop) / travel_per_step - 1e-9));
+    st.row_steps = std::max<std::int64_t>(1, std::llround(c.run.force_interval / travel_per_step));
+  }
+  const auto ck_steps = c.run.checkpoint_interval > 0.0
+                            ? std::max<std::int64_t>(1, std::llround(c.run.checkpoint_interval / dt))
+                            : std::numeric_limits<std::int64_t>::max();
+  const auto vtk_steps = c.run.vtk_interval > 0.0
+                             ? std::max<std::int64_t>(1, std::llround(c.run.vtk_interval / dt))
+                             : std::numeric_limits<std::int64_t>::max();
+  const std::filesystem::path ck = ctl.out_dir / "checkpoint.bin";
+  const Vec3 start_tip{0.5 * c.box.width_x, 0.5 * c.box.width_y, st.free_surface + c.cone.gap};
+  PenetrateResult res;
+  res.free_surface = st.free_surface;
+  Reporter rep(ctl, "penetrate", st.total_steps, st.done);
+  const std::int64_t first = st.done;
+  const auto loop_t0 = Clock::now();
+  while (st.done < st.total_steps) {
+    if (st.done == st.relax_steps && !sys.cone()) {
+      ConeState cs;
+      cs.geometry = geom;
+      cs.tip = start_tip;
+      cs.velocity = {0.0, 0.0, -c.cone.speed};
+      sys.set_cone(cs);
+      sys.compute_forces();
+    }
+    sys.step();
+    ++st.done;
+    if (sys.cone()) {
+      const auto& cs = *sys.cone();
+      st.sum_fx += cs.force.x; st.sum_fy += cs.force.y; st.sum_fz += cs.force.z;
+      ++st.samples;
+      const std::int64_t moved = st.done - st.relax_steps;
+      if (moved % st.row_steps == 0 || st.done == st.total_steps) {
+        const double inv = 1.0 / static_cast<double>(st.samples);
+        st.rows.push_back({st.free_surface - cs.tip.z, st.sum_fz * inv, st.sum_fx * inv,
+                           st.sum_fy * inv, static_cast<double>(moved) * dt});
+        st.sum_fx = st.sum_fy = st.sum_fz = 0.0;
+        st.samples = 0;
+      }
+    }
+    if (st.done % vtk_steps == 0)
+      write_vtp(ctl.out_dir / ("particles_" + std::to_string(st.done) + ".vtp"), sys.particles());
+    const bool stop_now = ctl.stop_requested && ctl.stop_requested();
+    if (st.done % ck_steps == 0 || stop_now) {
+      write_checkpoint(ck, c, sys, st);
+      write_rows(ctl.out_dir / "force_depth.csv", st.rows);
+    }
+    if (stop_now) { res.interrupted = true; break; }
+    rep.tick(st.done, sys.particles().size());
+  }
+  const double loop_s = seconds_since(loop_t0);
+  if (!res.interrupted) write_checkpoint(ck, c, sys, st);
+  write_rows(ctl.out_dir / "force_depth.csv", st.rows);
+  res.rows = st.rows;
+  res.steps = st.done;
+  res.wall_seconds = seconds_since(t0);
+  res.particles = sys.particles().size();
+  res.memory_bytes = sys.memory_bytes();
+  res.particle_steps_per_second =
+      loop_s > 0.0 ? static_cast<double>(st.done - first) * static_cast<double>(res.particles) / loop_s : 0.0;
+  res.summary = {{"version", kVersion},
+                 {"citations", citations_json(model.citations())},
+                 {"command", "dem penetrate"},
+                 {"case", case_json(c, model)},
+                 {"threads", ctl.threads},
+                 {"particles", res.particles},
+                 {"free_surface_m", st.free_surface},
+                 {"stop_depth_m", stop},
+                 {"steps_done", st.done},
+                 {"steps_total", st.total_steps},
+                 {"steps_this_run", st.done - first},
+                 {"interrupted", res.interrupted},
+                 {"resumed", opt.resume_dir.has_value()},
+                 {"wall_s", res.wall_seconds},
+                 {"loop_s", loop_s},
+                 {"particle_steps_per_s", res.particle_steps_per_second},
+                 {"memory_bytes", res.memory_bytes},
+                 {"memory_bytes_per_particle",
+                  res.particles ? static_cast<double>(res.memory_bytes) / static_cast<double>(res.particles) : 0.0},
+                 {"neighbour_rebuilds", sys.rebuilds()},
+                 {"rows", st.rows.size()},
+                 {"final_F_z_N", st.rows.empty() ? 0.0 : st.rows.back().fz},
+                 {"final_depth_m", st.rows.empty() ? 0.0 : st.rows.back().depth},
+                 {"warnings", c.warnings}};
+  write_file_atomic(ctl.out_dir / "summary.json", res.summary.dump(2) + "\n");
+  return res;
+}
+
+}  // namespace granpen::dem

@@ -1,0 +1,90 @@
+#pragma once
+// The DEM workflows of sections 2.2-2.3 of Iikawa & Katsuragi (2024): packing a layer and
+// pushing the cone into it, with progress reports, checkpoints (atomic, versioned) at an
+// interval and on request (SIGINT/SIGTERM in the app), and exact resumption.
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "dem/case.hpp"
+#include "dem/layer.hpp"
+#include "dem/system.hpp"
+
+namespace granpen::dem {
+
+struct Progress {
+  std::string phase;
+  std::int64_t done = 0, total = 0;  // steps
+  double steps_per_second = 0.0;
+  double eta_seconds = 0.0;
+  std::size_t particles = 0;
+};
+
+struct RunControl {
+  int threads = 1;
+  std::function<void(const Progress&)> progress;  // called about once a second; may be empty
+  std::function<bool()> stop_requested;           // polled every step; may be empty
+  std::filesystem::path out_dir;                  // must exist
+};
+
+/// Checkpoint format version (bump on any layout change).
+inline constexpr std::uint32_t kCheckpointVersion = 1;
+
+/// SystemConfig from a case (threads from the run control).
+SystemConfig system_config(const DemCase& c, int threads);
+/// The contact composite of the case's material (after overrides).
+ContactModel material_model(const DemCase& c);
+/// The packing-stage composite: mu = pack.friction for particles and floor, chi = pack.chi,
+/// C = 0 (section 2.3).
+ContactModel packing_model(const DemCase& c);
+
+struct PackResult {
+  std::size_t inserted = 0, kept = 0;
+  LayerStats stats;
+  double simulated_time = 0.0;
+  std::int64_t steps = 0;
+  double wall_seconds = 0.0;
+  std::filesystem::path layer_file;
+  nlohmann::json summary;
+};
+
+/// `granpen dem pack`: random non-overlapping insertion, settling with the packing parameters
+/// until at rest, switch to the material, relax, trim at the layer height, relax. Writes
+/// layer.dump, layer.vtp and summary.json into out_dir.
+PackResult pack(const DemCase& c, const RunControl& ctl);
+
+/// Random non-overlapping insertion of `count` grains of the case's size mix in the box
+/// below `height` (exposed for tests and the scale benchmark).
+Particles random_insertion(const DemCase& c, std::size_t count, double height, std::uint64_t seed);
+
+struct ForceRow {
+  double depth = 0.0, fz = 0.0, fx = 0.0, fy = 0.0, time = 0.0;
+};
+
+struct PenetrateResult {
+  std::vector<ForceRow> rows;
+  bool interrupted = false;  // stopped on request after writing a checkpoint
+  double free_surface = 0.0;
+  std::int64_t steps = 0;
+  double wall_seconds = 0.0;
+  double particle_steps_per_second = 0.0;
+  std::size_t particles = 0;
+  std::size_t memory_bytes = 0;
+  nlohmann::json summary;
+};
+
+struct PenetrateOptions {
+  std::optional<double> stop_depth;       // overrides the case
+  std::optional<std::filesystem::path> resume_dir;  // continue from resume_dir/checkpoint.bin
+};
+
+/// `granpen dem penetrate`: the cone at constant speed into `layer` until fully buried (or
+/// the stop depth). Writes force_depth.csv, summary.json and checkpoint.bin into out_dir.
+PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl& ctl,
+                          const PenetrateOptions& opt = {});
+
+}  // namespace granpen::dem
