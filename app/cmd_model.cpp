@@ -20,7 +20,7 @@ struct ModelOptions {
   LayerOptions layer;
   std::optional<double> cohesion;
   std::optional<double> depth_max;
-  std::size_t points = kDefaultPoints;
+  long long points = kDefaultPoints;
   std::string csv, json;
 };
 
@@ -33,7 +33,7 @@ int run(const ModelOptions& o) {
   job.layer = o.layer.layer(job.material, true);
   job.layer.cohesion = o.cohesion.value_or(0.0);
   job.depth_max = o.depth_max.value_or(wgmalt::burial_depth(job.cone));
-  job.points = o.points;
+  job.points = static_cast<std::size_t>(o.points);
   job.printed_rows = kPrintedRows;
   if (!o.csv.empty()) job.csv_path = o.csv;
   if (!o.json.empty()) job.json_path = o.json;

@@ -38,6 +38,11 @@ int main(int argc, char** argv) {
   for (const auto& cmd : registry) runners[cmd.name] = cmd.factory(app);
 
   std::string active = "granpen";
+  // Name the subcommand in error messages, also when the error comes from an option callback
+  // during parsing.
+  auto name_active = [&] {
+    for (auto* sub : app.get_subcommands()) active = "granpen " + sub->get_name();
+  };
   try {
     app.parse(argc, argv);
     for (auto* sub : app.get_subcommands()) {
@@ -48,12 +53,15 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const granpen::InputError& e) {
+    name_active();
     std::cerr << active << ": error: " << e.what() << "\n";
     return kExitInputError;
   } catch (const granpen::FileError& e) {
+    name_active();
     std::cerr << active << ": error: " << e.what() << "\n";
     return kExitFileError;
   } catch (const granpen::ComputeError& e) {
+    name_active();
     std::cerr << active << ": error: " << e.what() << "\n";
     return kExitComputeError;
   } catch (const std::exception& e) {

@@ -21,7 +21,12 @@ function(granpen_add_library name)
   cmake_parse_arguments(ARG "" "" "DEPENDS;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   if(NOT sources)
-    message(STATUS "granpen::${name}: no sources yet, target not built")
+    # A folder still without sources is a header-only (or empty) library.
+    add_library(granpen_${name} INTERFACE)
+    add_library(granpen::${name} ALIAS granpen_${name})
+    target_include_directories(granpen_${name} INTERFACE ${PROJECT_SOURCE_DIR}
+                               ${PROJECT_BINARY_DIR}/generated)
+    target_link_libraries(granpen_${name} INTERFACE ${ARG_DEPENDS} ${ARG_PUBLIC_LIBS})
     return()
   endif()
   add_library(granpen_${name} STATIC ${sources})

@@ -96,6 +96,7 @@ std::string_view si_unit(Dimension dim) { return accepted_units(dim).front(); }
 
 double unit_factor(std::string_view unit, Dimension dim, std::string_view parameter) {
   unit = trim(unit);
+  if (unit.empty()) return 1.0;  // a bare number is SI
   if (unit == "°") unit = "deg";
   if (unit == "m/s^2") unit = "m/s2";
   if (unit == "kg/m^3") unit = "kg/m3";
@@ -103,7 +104,7 @@ double unit_factor(std::string_view unit, Dimension dim, std::string_view parame
   if (unit == "N/m^3") unit = "N/m3";
   for (const auto& u : kUnits)
     if (u.dim == dim && u.symbol == unit) return u.factor;
-  throw InputError(std::string(parameter) + ": unknown unit '" + std::string(unit) + "' for a " +
+  throw InputError(std::string(parameter) + ": unknown unit '" + std::string(unit) + "' for " +
                    std::string(dimension_name(dim)) + "; use " + unit_list(dim));
 }
 

@@ -22,6 +22,11 @@ constexpr double kHalfPi = std::numbers::pi / 2.0;
 constexpr double kInnerRelTol = 1e-12;
 constexpr double kOuterRelTol = 1e-11;
 constexpr std::size_t kWorkspaceIntervals = 200;
+// Absolute floor of the tolerance: the integrals are O(0.1-10), so 1e-15 is far below 1e-9
+// relative; it lets tiny sub-intervals near the apex finish without chasing round-off.
+constexpr double kAbsTol = 1e-15;
+constexpr double kApexSplitRatio = 16.0;  // geometric split of the fan near the apex
+constexpr double kAcceptRelErr = 1e-10;  // a GSL round-off warning is accepted below this
 
 // One GSL workspace per thread and nesting level (the outer eta integral calls the inner one).
 struct Workspaces {
@@ -45,9 +50,9 @@ double integrate(const F& f, double a, double b, double rel_tol, gsl_integration
   gf.function = [](double x, void* p) { return (*static_cast<const F*>(p))(x); };
   gf.params = const_cast<F*>(&f);
   double result = 0.0, abserr = 0.0;
-  const int status = gsl_integration_qag(&gf, a, b, 0.0, rel_tol, kWorkspaceIntervals,
+  const int status = gsl_integration_qag(&gf, a, b, kAbsTol, rel_tol, kWorkspaceIntervals,
                                          GSL_INTEG_GAUSS21, ws, &result, &abserr);
-  if (status != GSL_SUCCESS && abserr > 1e-9 * std::abs(result))
+  if (status != GSL_SUCCESS && abserr > kAcceptRelErr * std::abs(result) + kAbsTol)
     throw ComputeError(std::string(what) + ": quadrature did not converge (" +
                        gsl_strerror(status) + ")");
   return result;
@@ -88,8 +93,18 @@ double ln_A(double eta, double phi) {
   auto fan = [&](double theta) {
     return std::sin(theta) * rho0 * std::exp(t * theta) / fan_radius(eta, theta, t, beta);
   };
-  const double fan_integral =
-      integrate(fan, 0.0, kHalfPi, kInnerRelTol, workspaces().inner, "ln A fan integral");
+  // Near the apex (small eta) the integrand turns over on the scale theta ~ eta (it behaves
+  // like theta / (eta + c theta)); the fan is split geometrically from theta = eta upwards so
+  // that each piece is smooth for the adaptive rule.
+  double fan_integral = 0.0;
+  double lo = 0.0;
+  // At eta = 0 exactly the integrand is smooth up to its finite limit at theta = 0: one piece.
+  for (double hi = eta > 0.0 ? eta : kHalfPi; lo < kHalfPi; hi *= kApexSplitRatio) {
+    const double top = (hi >= kHalfPi / kApexSplitRatio) ? kHalfPi : hi;
+    if (top > lo)
+      fan_integral += integrate(fan, lo, top, kInnerRelTol, workspaces().inner, "ln A fan integral");
+    lo = top;
+  }
   const double cb = std::cos(beta);
   const double passive = std::log((1.0 + 2.0 * rho1 * cb) / (1.0 + rho1 * cb)) / cb;
   return 2.0 * t * std::sin(beta) * (fan_integral / std::cos(phi) + passive);
@@ -97,7 +112,7 @@ double ln_A(double eta, double phi) {
 
 double A(double eta, double phi) { return std::exp(ln_A(eta, phi)); }
 
-double ln_A_frozen_path(double eta, double phi, std::size_t steps) {
+double ln_A_frozen_path(double eta, double phi, std::size_t steps, bool axisymmetric) {
   check_phi(phi);
   require_in_range("surface position eta", eta, Range::closed(0.0, 1.0));
   require_in_range("steps", static_cast<double>(steps), Range::closed(2.0, 1e8));
@@ -105,6 +120,7 @@ double ln_A_frozen_path(double eta, double phi, std::size_t steps) {
   const double t = std::tan(phi);
   const double beta = stagnant_half_angle(phi);
   const double cphi = std::cos(phi), sphi = std::sin(phi);
+  const double axi = axisymmetric ? 1.0 : 0.0;
   const double rho0 = (1.0 - eta) / std::sin(beta);
   const double rho1 = rho0 * std::exp(t * kHalfPi);
 
@@ -129,8 +145,8 @@ double ln_A_frozen_path(double eta, double phi, std::size_t steps) {
       const double u1 = static_cast<double>(i) / static_cast<double>(n);
       const PathPoint b = point(u1);
       const PathPoint m = point(u1 - 0.5 / static_cast<double>(n));
-      sum += t * (2.0 * (b.alpha - a.alpha) - cphi * (b.r - a.r) / m.r +
-                  (1.0 - sphi) * (b.z - a.z) / m.r);
+      sum += t * (2.0 * (b.alpha - a.alpha) +
+                  axi * (-cphi * (b.r - a.r) + (1.0 - sphi) * (b.z - a.z)) / m.r);
       a = b;
     }
     return sum;
@@ -141,6 +157,25 @@ double ln_A_frozen_path(double eta, double phi, std::size_t steps) {
   const double extrapolated = fine + (fine - coarse) / 3.0;  // midpoint rule is second order
   // ln(s_J3 / s_J1) = pi t + ln A: the first term is the planar (Prandtl) fan.
   return extrapolated - kPi * t;
+}
+
+double K_phi_frozen_path(double phi, bool axisymmetric, std::size_t eta_nodes,
+                         std::size_t steps) {
+  check_phi(phi);
+  gsl_integration_glfixed_table* table = gsl_integration_glfixed_table_alloc(eta_nodes);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < eta_nodes; ++i) {
+    double eta = 0.0, weight = 0.0;
+    gsl_integration_glfixed_point(0.0, 1.0, i, &eta, &weight, table);
+    sum += weight * eta * std::exp(ln_A_frozen_path(eta, phi, steps, axisymmetric));
+  }
+  gsl_integration_glfixed_table_free(table);
+  return 2.0 * reissner_nq(phi) * sum;
+}
+
+double frozen_net_sigma_z(double eta, double phi, double cohesion, double surcharge) {
+  const double H = cohesion / std::tan(phi);
+  return (surcharge + H) * reissner_nq(phi) * A(eta, phi) - H;
 }
 
 double K_phi_uncached(double phi) {

@@ -27,7 +27,20 @@ double A(double eta, double phi);
 /// segment and one Richardson extrapolation (2 x steps). Independent of the closed form above;
 /// the two must agree to about 1e-6 (test and link to the slip-line solver).
 // Eq. (A6), Iikawa & Katsuragi (2024).
-double ln_A_frozen_path(double eta, double phi, std::size_t steps = 4000);
+/// With `axisymmetric` false the 1/r terms of (A6) are dropped: the plane-strain net, ln A = 0.
+double ln_A_frozen_path(double eta, double phi, std::size_t steps = 4000,
+                        bool axisymmetric = true);
+
+/// K_phi from the step-by-step path integration (eta by Gauss-Legendre, `eta_nodes` nodes).
+/// Slow; for verification of K_phi and of the planar limit (axisymmetric = false gives N_q).
+double K_phi_frozen_path(double phi, bool axisymmetric, std::size_t eta_nodes = 48,
+                         std::size_t steps = 1000);
+
+/// sigma_z on the stagnant-zone surface OB at radius eta R on the frozen planar net, for a
+/// cohesion C' and a surcharge P on the free surface (MALT's virtual pressure):
+/// sigma_z = (P + C' cot phi) N_q A(eta, phi) - C' cot phi (compression positive).
+// Eqs. (A1)-(A6), Iikawa & Katsuragi (2024).
+double frozen_net_sigma_z(double eta, double phi, double cohesion, double surcharge);
 
 /// K_phi = 2 N_q \int_0^1 eta A(eta, phi) d eta, uncached (GSL quadrature to ~1e-10).
 // Eq. (1), Iikawa & Katsuragi (2024).

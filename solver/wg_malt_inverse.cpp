@@ -21,6 +21,7 @@ constexpr double kPhiMax = 60.0 * kDegree;  // upper end of the allowed friction
 constexpr int kReweightIterations = 8;      // IRLS passes for relative weighting
 constexpr int kRootIterations = 200;
 constexpr double kRootRelTol = 1e-14;
+constexpr double kNegligibleCohesion = 1e-9;  // relative to the friction term's pressure
 constexpr double kDerivativeStep = 1e-6;    // [rad], central difference of a(phi), K_c(phi)
 
 struct LinearFit {
@@ -169,7 +170,9 @@ InverseResult invert(const Cone& cone, const Layer& layer, const std::vector<dou
   res.cohesion_hi = res.cohesion + res.t_quantile * res.cohesion_se;
   res.rms_residual = std::sqrt(fit.rss_w / static_cast<double>(n));
   res.rms_residual_N = std::sqrt(fit.rss / static_cast<double>(n));
-  if (res.cohesion_hi < 0.0)
+  // Refuse a clearly negative cohesion; one at round-off level (a dry curve) is reported as is.
+  const double stress_scale = a * *zmax;  // [Pa], the friction term's pressure at full depth
+  if (res.cohesion_hi < 0.0 && -res.cohesion > kNegligibleCohesion * stress_scale)
     throw InputError("force curve: the fitted cohesion C' = " + format_number(res.cohesion) +
                      " Pa is negative beyond its uncertainty (upper bound " +
                      format_number(res.cohesion_hi) +
