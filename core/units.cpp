@@ -25,6 +25,7 @@ constexpr std::array kUnits{
     UnitEntry{Dimension::kLength, "mm", 1e-3},
     UnitEntry{Dimension::kLength, "cm", 1e-2},
     UnitEntry{Dimension::kLength, "um", 1e-6},
+    UnitEntry{Dimension::kLength, "km", 1e3},
     UnitEntry{Dimension::kAngle, "rad", 1.0},
     UnitEntry{Dimension::kAngle, "deg", kDegree},
     UnitEntry{Dimension::kPressure, "Pa", 1.0},
