@@ -342,7 +342,7 @@ std::string FoldReport::describe() const {
 }
 
 void validate(const Problem& p) {
-  require_in_range("friction angle phi", p.phi, Range::closed_open(0.0, kMaxPhi), 1.0 / kDegree,
+  require_in_range("friction angle phi", p.phi, Range::closed_open(0.0, kMaxPhi), kDegree,
                    "deg");
   require_in_range("cohesion c", p.cohesion, Range::non_negative(), 1.0, "Pa");
   require_in_range("surcharge q", p.surcharge, Range::non_negative(), 1.0, "Pa");
@@ -362,7 +362,7 @@ void validate(const Problem& p) {
       throw InputError("--base rough applies to a flat strip or circle, not to a cone (give its "
                        "wall friction instead)");
     require_in_range("cone half-angle Theta", p.half_angle, Range::open(0.0, kHalfPi),
-                     1.0 / kDegree, "deg");
+                     kDegree, "deg");
     require_in_range("wall friction tan(delta)", p.wall_friction, Range::non_negative());
     const double delta = std::atan(p.wall_friction);
     if (delta > p.phi + kRoughTol)

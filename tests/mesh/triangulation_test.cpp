@@ -1,0 +1,96 @@
+// mesh: constrained triangulation of a non-convex domain, point location, exact interpolation
+// of linear fields, grid sampling and the VTK text writers.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "mesh/triangulation.hpp"
+#include "mesh/vtk_writer.hpp"
+
+namespace gm = granpen::mesh;
+
+namespace {
+
+// An L-shaped domain on a 0.25 grid: [0,2]x[0,1] plus [0,1]x[1,2].
+struct LShape {
+  std::vector<gm::Point> pts;
+  std::vector<std::size_t> boundary;
+  LShape() {
+    auto at = [&](double x, double y) {
+      for (std::size_t i = 0; i < pts.size(); ++i)
+        if (pts[i].x == x && pts[i].y == y) return i;
+      pts.push_back({x, y});
+      return pts.size() - 1;
+    };
+    for (int i = 0; i <= 8; ++i)
+      for (int j = 0; j <= 8; ++j) {
+        const double x = 0.25 * i, y = 0.25 * j;
+        if (x <= 1.0 || y <= 1.0) at(x, y);
+      }
+    const double corners[][2] = {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
+    for (int c = 0; c < 6; ++c) {
+      const double* a = corners[c];
+      const double* b = corners[(c + 1) % 6];
+      for (int s = 0; s < 4 * static_cast<int>(std::abs(b[0] - a[0]) + std::abs(b[1] - a[1])); ++s) {
+        const double t = s / (4.0 * (std::abs(b[0] - a[0]) + std::abs(b[1] - a[1])));
+        boundary.push_back(at(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])));
+      }
+    }
+  }
+};
+
+}  // namespace
+
+TEST(Triangulation, LinearFieldIsInterpolatedExactly) {
+  LShape l;
+  l.pts.push_back(l.pts[0]);  // a duplicate point is merged
+  const gm::Triangulation tri(l.pts, l.boundary, {});
+  std::vector<double> f;
+  for (const auto& p : l.pts) f.push_back(3.0 * p.x - 2.0 * p.y + 1.0);
+  for (double x : {0.1, 0.6, 1.7})
+    for (double y : {0.05, 0.9}) {
+      const auto v = tri.interpolate(f, x, y);
+      ASSERT_TRUE(v.has_value()) << x << " " << y;
+      EXPECT_NEAR(*v, 3.0 * x - 2.0 * y + 1.0, 1e-12);
+    }
+  EXPECT_TRUE(tri.interpolate(f, 0.5, 1.7).has_value());
+  // The notch of the L and the outside are not in the domain.
+  EXPECT_FALSE(tri.interpolate(f, 1.5, 1.5).has_value());
+  EXPECT_FALSE(tri.interpolate(f, -0.1, 0.5).has_value());
+  // Area of the triangles = 3.
+  double area = 0.0;
+  for (const auto& t : tri.mesh().triangles) {
+    const auto& a = l.pts[t[0]];
+    const auto& b = l.pts[t[1]];
+    const auto& c = l.pts[t[2]];
+    area += 0.5 * std::abs((b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y));
+  }
+  EXPECT_NEAR(area, 3.0, 1e-12);
+}
+
+TEST(Triangulation, GridSampleMarksOutside) {
+  LShape l;
+  const gm::Triangulation tri(l.pts, l.boundary, {});
+  std::vector<double> f;
+  for (const auto& p : l.pts) f.push_back(p.x + p.y);
+  const gm::Grid grid{0.05, 0.05, 0.5, 0.5, 4, 4};
+  const auto s = gm::sample(tri, {f}, grid);
+  // (1.55, 1.55) is in the notch.
+  EXPECT_EQ(s.inside[3 * 4 + 3], 0.0);
+  EXPECT_TRUE(std::isnan(s.fields[0][3 * 4 + 3]));
+  EXPECT_EQ(s.inside[0], 1.0);
+  EXPECT_NEAR(s.fields[0][0], 0.1, 1e-12);
+}
+
+TEST(VtkWriter, CountsAndArrays) {
+  gm::TriangleMesh m;
+  m.points = {{0, 0}, {1, 0}, {0, 1}};
+  m.triangles = {{0, 1, 2}};
+  const std::string vtu = gm::to_vtu(m, {{"p", {1.0, 2.0, 3.0}}});
+  EXPECT_NE(vtu.find("NumberOfPoints=\"3\" NumberOfCells=\"1\""), std::string::npos);
+  EXPECT_NE(vtu.find("Name=\"p\""), std::string::npos);
+  EXPECT_THROW(gm::to_vtu(m, {{"bad", {1.0}}}), std::exception);
+  const std::string vti = gm::to_vti({0, 0, 1, 1, 2, 2}, {{"q", {1.0, std::nan(""), 3.0, 4.0}}});
+  EXPECT_NE(vti.find("WholeExtent=\"0 1 0 1 0 0\""), std::string::npos);
+  EXPECT_NE(vti.find("nan"), std::string::npos);
+}
