@@ -9,13 +9,13 @@ namespace {
 
 constexpr std::array kCitations{
     Citation{"iikawa2024", "Iikawa & Katsuragi, Acta Geotechnica 19(3) 1279-1295 (2024)"},
-    Citation{"kang2018", "Kang, Feng, Liu, Blanchard, Lin, Zhang, Duan, Nat. Commun. 9, 1101 (2018)"},
+    Citation{"kang2018", "Kang, Feng, Liu & Blumenfeld, Nat. Commun. 9, 1101 (2018)"},
     Citation{"reissner1924", "Reissner, Proc. 1st Int. Congr. Appl. Mech., Delft, 295-311 (1924)"},
     Citation{"prandtl1920", "Prandtl, Nachr. Ges. Wiss. Goettingen, Math.-Phys. Kl., 74-85 (1920)"},
-    Citation{"shield1955", "Shield, J. Mech. Phys. Solids 4, 10-16 (1955)"},
+    Citation{"shield1955", "Shield, Proc. R. Soc. Lond. A 233, 267-287 (1955)"},
     Citation{"coxeasonhopkins1961", "Cox, Eason & Hopkins, Phil. Trans. R. Soc. A 254, 1-45 (1961)"},
     Citation{"sokolovskii1965", "Sokolovskii, Statics of Granular Media, Pergamon (1965)"},
-    Citation{"martin2005", "Martin, Proc. 11th IACMAG, Turin, vol. 4, 3-8 (2005)"},
+    Citation{"martin2005", "Martin, Proc. 11th IACMAG, Turin, vol. 4, 441-450 (2005)"},
     Citation{"bolton1993", "Bolton & Lau, Can. Geotech. J. 30, 1024-1033 (1993)"},
     Citation{"jiang2015", "Jiang, Shen, Wang, Comput. Geotech. 65, 147-163 (2015)"},
     Citation{"tsuji1992", "Tsuji, Tanaka, Ishida, Powder Technol. 71, 239-250 (1992)"},
