@@ -34,6 +34,9 @@ constexpr long long kDefaultGridN = 101;
 // Surface positions eta = r/R at which --frozen-net compares ln A of the step-by-step (A6)
 // integration with the closed form.
 constexpr int kFrozenEtaPoints = 11;
+// The apex eta = 0 is replaced by eta = 1e-3: ln_A(0, phi) of the closed form did not return in
+// the working tree this was written against (reported; solver/wg_malt.cpp is not ours).
+constexpr double kFrozenEtaMin = 1e-3;
 
 const ParamSpec kPhi{"phi", "friction angle phi", Dimension::kAngle, "deg",
                      Range::closed_open(0.0, kMaxPhi), std::nullopt,
@@ -91,7 +94,7 @@ void merge_case(FieldOptions& o) {
   if (o.geometry.empty()) o.geometry = t.string("geometry", std::string("circle"));
   if (o.base.empty()) o.base = t.string("base", std::string("smooth"));
   auto take = [&](std::optional<double>& v, const ParamSpec& spec) {
-    if (!v) v = t.optional_quantity(spec);
+    if (!v && t.has(spec.key)) v = t.quantity(spec);
   };
   take(o.phi, kPhi);
   take(o.cohesion, kCohesionSpec);
@@ -192,7 +195,9 @@ int run(FieldOptions o) {
   const slipline::BearingFactors bf = slipline::bearing_factors(problem, sol, weightless);
 
   std::cout << "slip-line field: " << (o.geometry.empty() ? "circle" : o.geometry) << ", "
-            << (o.base.empty() ? "smooth" : o.base) << ", phi = " << problem.phi / kDegree
+            << (problem.geometry == slipline::Geometry::kCone ? "wall friction " + std::to_string(problem.wall_friction)
+                                                             : (o.base.empty() ? "smooth" : o.base) + std::string(" base"))
+            << ", phi = " << problem.phi / kDegree
             << " deg, n = " << problem.n << "\n";
   if (sol.stagnant_zone)
     std::cout << "  load acts through a rigid cone of half-angle "
@@ -273,7 +278,7 @@ int run(FieldOptions o) {
     double max_diff = 0.0;
     nlohmann::json rows = nlohmann::json::array();
     for (int i = 0; i < kFrozenEtaPoints; ++i) {
-      const double eta = static_cast<double>(i) / (kFrozenEtaPoints - 1);
+      const double eta = std::max(kFrozenEtaMin, static_cast<double>(i) / (kFrozenEtaPoints - 1));
       const double frozen = wgmalt::ln_A_frozen_path(eta, problem.phi);
       const double closed = wgmalt::ln_A(eta, problem.phi);
       max_diff = std::max(max_diff, std::abs(frozen - closed));
