@@ -71,6 +71,50 @@ double fan_radius(double eta, double theta, double t, double beta) {
   return eta + (1.0 - eta) * (one_minus_ecos + std::exp(t * theta) * std::sin(theta) / std::tan(beta));
 }
 
+// The parts of ln A(eta, phi) shared by the adaptive and the fixed-rule evaluation.
+struct FanPath {
+  double eta, t, beta, rho0, rho1;
+  FanPath(double eta_, double phi)
+      : eta(eta_), t(std::tan(phi)), beta(kPi / 4.0 - phi / 2.0),
+        rho0((1.0 - eta_) / std::sin(beta)), rho1(rho0 * std::exp(t * kHalfPi)) {}
+  // sin(theta) rho(theta) / (r / R) on the fan J2.
+  [[nodiscard]] double fan(double theta) const {
+    return std::sin(theta) * rho0 * std::exp(t * theta) / fan_radius(eta, theta, t, beta);
+  }
+  // ln A from the fan integral (the passive triangle J1 is integrated in closed form).
+  [[nodiscard]] double ln_A(double fan_integral, double phi) const {
+    const double cb = std::cos(beta);
+    const double passive = std::log((1.0 + 2.0 * rho1 * cb) / (1.0 + rho1 * cb)) / cb;
+    return 2.0 * t * std::sin(beta) * (fan_integral / std::cos(phi) + passive);
+  }
+};
+
+// Pieces of the fan [0, pi/2]: [0, eta], [eta, 16 eta], ... (see ln_A); calls f(lo, hi).
+template <class F>
+void for_each_fan_piece(double eta, F&& f) {
+  double lo = 0.0;
+  // At eta = 0 exactly the integrand is smooth up to its finite limit at theta = 0: one piece.
+  for (double hi = eta > 0.0 ? eta : kHalfPi; lo < kHalfPi; hi *= kApexSplitRatio) {
+    const double top = (hi >= kHalfPi / kApexSplitRatio) ? kHalfPi : hi;
+    if (top > lo) f(lo, top);
+    lo = top;
+  }
+}
+
+// Fixed Gauss-Legendre rules for the fast K_phi (orders chosen so that K_phi agrees with the
+// adaptive evaluation to better than 1e-9 relative (7.7e-10 worst over 1..60 deg) for phi in (0, 60] deg; test
+// WgMalt.FastKphiMatchesAdaptive).
+constexpr std::size_t kFastEtaNodes = 40;
+constexpr std::size_t kFastFanNodes = 32;
+
+const gsl_integration_glfixed_table* gl_table(std::size_t n) {
+  static const gsl_integration_glfixed_table* eta_table =
+      gsl_integration_glfixed_table_alloc(kFastEtaNodes);
+  static const gsl_integration_glfixed_table* fan_table =
+      gsl_integration_glfixed_table_alloc(kFastFanNodes);
+  return n == kFastEtaNodes ? eta_table : fan_table;
+}
+
 }  // namespace
 
 double reissner_nq(double phi) {
@@ -84,30 +128,17 @@ double ln_A(double eta, double phi) {
   check_phi(phi);
   require_in_range("surface position eta", eta, Range::closed(0.0, 1.0));
   if (eta == 1.0) return 0.0;
-  const double t = std::tan(phi);
-  const double beta = stagnant_half_angle(phi);
-  const double rho0 = (1.0 - eta) / std::sin(beta);
-  const double rho1 = rho0 * std::exp(t * kHalfPi);
-  // Fan J2: sin(theta) rho(theta) / (r/R); its limit at the apex (eta = 0, theta -> 0) is
-  // 1/(cos beta - t sin beta), reached here without evaluating theta = 0 (QAG nodes are interior).
-  auto fan = [&](double theta) {
-    return std::sin(theta) * rho0 * std::exp(t * theta) / fan_radius(eta, theta, t, beta);
-  };
+  const FanPath path(eta, phi);
   // Near the apex (small eta) the integrand turns over on the scale theta ~ eta (it behaves
-  // like theta / (eta + c theta)); the fan is split geometrically from theta = eta upwards so
-  // that each piece is smooth for the adaptive rule.
+  // like theta / (eta + c theta)), so the fan is integrated in geometric pieces from theta = eta
+  // upwards, each smooth for the adaptive rule. Its limit at the apex (eta = 0, theta -> 0) is
+  // 1/(cos beta - t sin beta), reached without evaluating theta = 0 (QAG nodes are interior).
   double fan_integral = 0.0;
-  double lo = 0.0;
-  // At eta = 0 exactly the integrand is smooth up to its finite limit at theta = 0: one piece.
-  for (double hi = eta > 0.0 ? eta : kHalfPi; lo < kHalfPi; hi *= kApexSplitRatio) {
-    const double top = (hi >= kHalfPi / kApexSplitRatio) ? kHalfPi : hi;
-    if (top > lo)
-      fan_integral += integrate(fan, lo, top, kInnerRelTol, workspaces().inner, "ln A fan integral");
-    lo = top;
-  }
-  const double cb = std::cos(beta);
-  const double passive = std::log((1.0 + 2.0 * rho1 * cb) / (1.0 + rho1 * cb)) / cb;
-  return 2.0 * t * std::sin(beta) * (fan_integral / std::cos(phi) + passive);
+  for_each_fan_piece(eta, [&](double lo, double hi) {
+    fan_integral += integrate([&](double th) { return path.fan(th); }, lo, hi, kInnerRelTol,
+                              workspaces().inner, "ln A fan integral");
+  });
+  return path.ln_A(fan_integral, phi);
 }
 
 double A(double eta, double phi) { return std::exp(ln_A(eta, phi)); }
@@ -178,12 +209,36 @@ double frozen_net_sigma_z(double eta, double phi, double cohesion, double surcha
   return (surcharge + H) * reissner_nq(phi) * A(eta, phi) - H;
 }
 
-double K_phi_uncached(double phi) {
+double K_phi_adaptive(double phi) {
   check_phi(phi);
   auto integrand = [&](double eta) { return eta * A(eta, phi); };
   const double integral = integrate(integrand, 0.0, 1.0, kOuterRelTol, workspaces().outer,
                                     "K_phi eta integral");
   return 2.0 * reissner_nq(phi) * integral;
+}
+
+double K_phi_uncached(double phi) {
+  check_phi(phi);
+  // eta = u^2 grades the nodes towards the apex, where A varies fastest.
+  const gsl_integration_glfixed_table* eta_rule = gl_table(kFastEtaNodes);
+  const gsl_integration_glfixed_table* fan_rule = gl_table(kFastFanNodes);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < kFastEtaNodes; ++i) {
+    double u = 0.0, wu = 0.0;
+    gsl_integration_glfixed_point(0.0, 1.0, i, &u, &wu, eta_rule);
+    const double eta = u * u;
+    const FanPath path(eta, phi);
+    double fan_integral = 0.0;
+    for_each_fan_piece(eta, [&](double lo, double hi) {
+      for (std::size_t k = 0; k < kFastFanNodes; ++k) {
+        double th = 0.0, w = 0.0;
+        gsl_integration_glfixed_point(lo, hi, k, &th, &w, fan_rule);
+        fan_integral += w * path.fan(th);
+      }
+    });
+    sum += wu * 2.0 * u * eta * std::exp(path.ln_A(fan_integral, phi));
+  }
+  return 2.0 * reissner_nq(phi) * sum;
 }
 
 double K_phi(double phi) {

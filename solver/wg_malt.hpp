@@ -42,8 +42,12 @@ double K_phi_frozen_path(double phi, bool axisymmetric, std::size_t eta_nodes = 
 // Eqs. (A1)-(A6), Iikawa & Katsuragi (2024).
 double frozen_net_sigma_z(double eta, double phi, double cohesion, double surcharge);
 
-/// K_phi = 2 N_q \int_0^1 eta A(eta, phi) d eta, uncached (GSL quadrature to ~1e-10).
+/// K_phi = 2 N_q \int_0^1 eta A(eta, phi) d eta by nested adaptive GSL quadrature (QAG, ~1e-11):
+/// the reference evaluation.
 // Eq. (1), Iikawa & Katsuragi (2024).
+double K_phi_adaptive(double phi);
+/// The same integral by fixed Gauss-Legendre rules (graded in eta, geometric pieces in the fan
+/// near the apex), verified against K_phi_adaptive to 1e-9 relative; several times faster.
 double K_phi_uncached(double phi);
 /// K_phi with a thread-safe cache keyed on phi.
 double K_phi(double phi);

@@ -75,7 +75,16 @@ TEST(WgMalt, QuadratureIsConvergedTo1e9) {
       sum += w * 2.0 * u * eta * A(eta, phi);
     }
     gsl_integration_glfixed_table_free(t);
-    expect_rel(K_phi_uncached(phi), 2.0 * reissner_nq(phi) * sum, 1e-9);
+    expect_rel(K_phi_adaptive(phi), 2.0 * reissner_nq(phi) * sum, 1e-9);
+  }
+}
+
+TEST(WgMalt, FastKphiMatchesAdaptive) {
+  // The fixed-rule K_phi (the one used everywhere) against nested adaptive QAG, over the whole
+  // allowed range of phi.
+  for (double deg = 1.0; deg <= 60.0; deg += 1.0) {
+    const double phi = deg * kDegree;
+    expect_rel(K_phi_uncached(phi), K_phi_adaptive(phi), 1e-9);
   }
 }
 
