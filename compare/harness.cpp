@@ -1,0 +1,288 @@
+#include "compare/harness.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "compare/reference_io.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/units.hpp"
+#include "core/version.hpp"
+#include "dem/case.hpp"
+#include "dem/layer.hpp"
+#include "dem/workflow.hpp"
+#include "solver/slipline.hpp"
+
+namespace granpen::compare {
+namespace {
+
+// Surcharge of the weightless slip-line net: N_q = q_u / q does not depend on it (gamma = 0,
+// c = 0); 1 kPa keeps the stresses O(1) in kPa.
+constexpr double kSliplineSurcharge = 1.0e3;  // [Pa]
+
+void say(const HarnessControl& ctl, const std::string& line) {
+  if (ctl.message) ctl.message(line);
+}
+
+std::string cohesion_tag(double c) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "C%g", c);
+  return buf;
+}
+
+std::string read_stamp(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) return {};
+  try {
+    return nlohmann::json::parse(read_text_file(file)).value("stamp", std::string{});
+  } catch (const std::exception&) {
+    return {};  // an unreadable stamp means "not up to date"
+  }
+}
+
+double read_stamp_seconds(const std::filesystem::path& file) {
+  try {
+    return nlohmann::json::parse(read_text_file(file)).value("wall_seconds", 0.0);
+  } catch (const std::exception&) {
+    return 0.0;
+  }
+}
+
+void write_stamp(const std::filesystem::path& file, const std::string& stamp, double seconds,
+                 const std::string& what) {
+  const nlohmann::json j{{"stamp", stamp}, {"wall_seconds", seconds}, {"inputs", what},
+                         {"version", kVersion}};
+  write_file_atomic(file, j.dump(1) + "\n");
+}
+
+dem::RunControl dem_control(const HarnessControl& ctl, const std::filesystem::path& dir,
+                            const std::string& label) {
+  std::filesystem::create_directories(dir);
+  dem::RunControl rc;
+  rc.threads = ctl.threads;
+  rc.out_dir = dir;
+  rc.stop_requested = ctl.stop_requested;
+  if (ctl.dem_progress) {
+    rc.progress = [&ctl, label](const dem::Progress& p) {
+      ctl.dem_progress(label + " " + p.phase,
+                       p.total > 0 ? static_cast<double>(p.done) / static_cast<double>(p.total) : 0.0);
+    };
+  }
+  return rc;
+}
+
+// Packs (or reuses) the layer of a DEM case: one per case file content and seed, shared by the
+// dry and wet runs of every cone of the study (section 2.3: pack with C = 0, then set C).
+std::filesystem::path layer_for(const dem::DemCase& dc, const std::string& case_text,
+                                const HarnessControl& ctl, StudyResult& totals) {
+  const std::string key = dc.name + "_seed" + std::to_string(dc.pack.seed);
+  const auto dir = ctl.out_dir / "dem" / "layers" / key;
+  const std::string stamp = stable_hash(std::string(kVersion) + "\npack\n" + case_text);
+  const auto dump = dir / "layer.dump";
+  if (read_stamp(dir / "stamp.json") == stamp && std::filesystem::exists(dump)) {
+    ++totals.layers_reused;
+    say(ctl, "  layer " + key + ": up to date, reused");
+    return dump;
+  }
+  say(ctl, "  layer " + key + ": packing (" + dc.material.name + ", seed " +
+               std::to_string(dc.pack.seed) + ")");
+  dem::DemCase pack_case = dc;
+  pack_case.contact.cohesion = 0.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  const dem::PackResult r = dem::pack(pack_case, dem_control(ctl, dir, "pack " + key));
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_stamp(dir / "stamp.json", stamp, s, dc.source.string());
+  ++totals.layers_packed;
+  say(ctl, "  layer " + key + ": " + std::to_string(r.kept) + " grains, psi = " +
+               format_number(r.stats.packing_fraction) + ", " + format_number(s) + " s");
+  return r.layer_file;
+}
+
+RunResult dem_run(const StudyCase& c, double cohesion, const HarnessControl& ctl,
+                  StudyResult& totals) {
+  const std::string case_text = read_text_file(*c.dem_case);
+  dem::DemCase dc = dem::load_case(*c.dem_case);
+  if (dc.material.name != c.material.name)
+    throw InputError("case '" + c.name + "': material '" + c.material.name +
+                     "' differs from the DEM case's '" + dc.material.name + "' (" +
+                     c.dem_case->string() + ")");
+  const auto layer_file = layer_for(dc, case_text, ctl, totals);
+  dc.cone.half_angle = c.cone.half_angle;
+  dc.cone.radius = c.cone.radius;
+  if (c.stop_depth) dc.cone.stop_depth = c.stop_depth;
+  dc.contact.cohesion = cohesion;
+  const std::string tag = c.name + "_" + cohesion_tag(cohesion);
+  const auto dir = ctl.out_dir / "dem" / "runs" / tag;
+  std::ostringstream inputs;
+  inputs.precision(17);
+  inputs << kVersion << "\npenetrate\n" << case_text << "\ntheta " << dc.cone.half_angle
+         << "\nradius " << dc.cone.radius << "\nstop " << dc.cone.final_depth() << "\nC "
+         << cohesion << "\nlayer " << read_stamp(layer_file.parent_path() / "stamp.json");
+  const std::string stamp = stable_hash(inputs.str());
+  const auto csv = dir / "force_depth.csv";
+  RunResult rr;
+  rr.cohesion = cohesion;
+  rr.origin = csv.string();
+  if (read_stamp(dir / "stamp.json") == stamp && std::filesystem::exists(csv)) {
+    rr.reused = true;
+    rr.wall_seconds = read_stamp_seconds(dir / "stamp.json");
+    ++totals.dem_reused;
+    say(ctl, "  " + tag + ": up to date, reused");
+  } else {
+    say(ctl, "  " + tag + ": DEM penetration to " + format_number(dc.cone.final_depth() * 1e3) +
+                 " mm");
+    const dem::Layer layer = dem::read_dump(layer_file);
+    const auto t0 = std::chrono::steady_clock::now();
+    const dem::PenetrateResult r = dem::penetrate(dc, layer, dem_control(ctl, dir, tag));
+    rr.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (r.interrupted)
+      throw ComputeError("DEM run " + tag + " interrupted on request (checkpoint in " +
+                         dir.string() + "); rerun the study to start it again");
+    write_stamp(dir / "stamp.json", stamp, rr.wall_seconds, c.dem_case->string());
+    ++totals.dem_runs;
+  }
+  rr.force = penetrated(read_force_csv(csv));
+  rr.force.label = tag;
+  return rr;
+}
+
+RunResult file_run(const StudyCase& c, std::size_t i) {
+  RunResult rr;
+  rr.cohesion = c.cohesion[i];
+  rr.origin = c.references[i].string();
+  rr.force = penetrated(read_reference(c.references[i], c.format));
+  rr.force.label = c.name + "_" + cohesion_tag(rr.cohesion);
+  return rr;
+}
+
+template <class F>
+auto attempt(std::vector<std::string>& notes, const std::string& what, F&& f)
+    -> std::optional<decltype(f())> {
+  try {
+    return f();
+  } catch (const ComputeError& e) {
+    notes.push_back(what + ": " + e.what());
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
+std::string stable_hash(std::string_view text) {
+  // FNV-1a, 64 bit: offset basis and prime of the FNV specification.
+  constexpr std::uint64_t kOffset = 14695981039346656037ULL;
+  constexpr std::uint64_t kPrime = 1099511628211ULL;
+  std::uint64_t h = kOffset;
+  for (unsigned char ch : text) {
+    h ^= ch;
+    h *= kPrime;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+SliplineCoefficients slipline_coefficients(const wgmalt::Cone& cone, double phi,
+                                           double wall_friction, std::size_t n) {
+  slipline::Problem p;
+  p.geometry = slipline::Geometry::kCone;
+  p.half_angle = cone.half_angle;
+  p.wall_friction = wall_friction;
+  p.phi = phi;
+  p.surcharge = kSliplineSurcharge;
+  p.radius = cone.radius;
+  p.n = n;
+  slipline::validate(p);
+  const slipline::Solution sol = slipline::solve(p);
+  const slipline::BearingFactors bf = slipline::bearing_factors(p, sol, sol);
+  SliplineCoefficients k;
+  k.K_phi = bf.N_q;
+  k.K_c = bf.N_c;
+  k.extent = sol.extent / cone.radius;
+  k.stagnant_zone = sol.stagnant_zone;
+  k.n = n;
+  if (sol.fold.folded) k.note = "net folded: " + sol.fold.describe();
+  return k;
+}
+
+CaseResult analyse_case(const StudyCase& spec, std::vector<RunResult> runs, double fraction,
+                        std::optional<SliplineCoefficients> slipline) {
+  CaseResult cr;
+  cr.spec = spec;
+  wgmalt::Layer layer;
+  layer.friction_angle = spec.material.friction_angle;
+  layer.density = spec.material.density;
+  layer.packing_fraction = spec.packing_fraction.value_or(spec.material.packing_fraction);
+  layer.gravity = kPaperGravity;
+  cr.closed = closed_form_inputs(spec.cone, layer);
+  cr.slipline = slipline;
+  RatioInputs sl = cr.closed;
+  if (slipline) {
+    sl.K_phi = slipline->K_phi;
+    sl.K_c = slipline->K_c;
+  }
+  if (runs.empty() || runs.front().cohesion != 0.0)
+    throw InputError("case '" + spec.name + "': the first run must be the dry one (C = 0)");
+  RunResult& dry = runs.front();
+  cr.d_malt = attempt(dry.notes, "D_MALT", [&] { return d_malt(dry.force, cr.closed, fraction); });
+  cr.d_ts = attempt(dry.notes, "D_TS", [&] { return d_ts(dry.force, cr.closed, fraction); });
+  if (slipline)
+    cr.d_ts_slipline = attempt(dry.notes, "D_TS (slip line)", [&] { return d_ts(dry.force, sl, fraction); });
+  dry.fit = attempt(dry.notes, "fit F_dry", [&] { return fit_power_law(dry.force, fraction); });
+  for (std::size_t i = 1; i < runs.size(); ++i) {
+    RunResult& w = runs[i];
+    const double C = w.cohesion;
+    w.fit = attempt(w.notes, "fit F_wet", [&] { return fit_power_law(w.force, fraction); });
+    w.wet_ratio = attempt(w.notes, "F_wet / Eq. (11)", [&] {
+      return ratio_stats(w.force, [&](double z) {
+        return dry_force_eq10(cr.closed, z) + cohesive_force(cr.closed, C, z);
+      }, fraction);
+    });
+    w.f_c = attempt(w.notes, "F_C", [&] { return difference_on_common_grid(w.force, dry.force); });
+    if (w.f_c) {
+      w.f_c->label = w.force.label + " F_C";
+      w.d_lb = attempt(w.notes, "D_LB", [&] { return d_lb(*w.f_c, cr.closed, C, fraction); });
+      if (slipline)
+        w.d_lb_slipline = attempt(w.notes, "D_LB (slip line)", [&] { return d_lb(*w.f_c, sl, C, fraction); });
+      w.fit_f_c = attempt(w.notes, "fit F_C", [&] { return fit_power_law(*w.f_c, fraction); });
+    }
+  }
+  cr.runs = std::move(runs);
+  return cr;
+}
+
+StudyResult run_study(const Study& study, const HarnessControl& ctl) {
+  const auto t0 = std::chrono::steady_clock::now();
+  StudyResult res;
+  res.study = study;
+  std::size_t k = 0;
+  for (const StudyCase& c : study.cases) {
+    ++k;
+    say(ctl, "case " + std::to_string(k) + "/" + std::to_string(study.cases.size()) + ": " +
+                 c.name + " (" + c.material.name + ", Theta = " +
+                 format_number(c.cone.half_angle / kDegree) + " deg, R = " +
+                 format_number(c.cone.radius * 1e3) + " mm)");
+    std::vector<RunResult> runs;
+    for (std::size_t i = 0; i < c.cohesion.size(); ++i)
+      runs.push_back(c.dem_case ? dem_run(c, c.cohesion[i], ctl, res) : file_run(c, i));
+    std::optional<SliplineCoefficients> sl;
+    std::string sl_error;
+    try {
+      sl = slipline_coefficients(c.cone, c.material.friction_angle, c.wall_friction,
+                                 study.slipline_n);
+    } catch (const ComputeError& e) {
+      sl_error = e.what();
+      say(ctl, "  slip-line net: " + sl_error);
+    }
+    res.cases.push_back(analyse_case(c, std::move(runs), study.window_fraction, sl));
+    res.cases.back().slipline_error = sl_error;
+  }
+  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace granpen::compare

@@ -1,0 +1,81 @@
+#pragma once
+// The comparison harness: for every case of a study, the reference forces (external files, or
+// DEM runs that are reused when their inputs are unchanged, one packed layer shared by all runs
+// of a DEM case file and seed), the closed form (WG-MALT) and the slip-line coefficients beside
+// them, the ratios D_MALT, D_TS, D_LB (mean +- sd over the last 80 %) and power-law exponents.
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "compare/series.hpp"
+#include "compare/study.hpp"
+
+namespace granpen::compare {
+
+/// K_phi and K_c from the weightless slip-line net of the cone (Problem::surcharge > 0,
+/// gamma = 0): K_phi = N_q, K_c = N_c = (N_q - 1) cot phi, the roles they have in Eq. (11).
+struct SliplineCoefficients {
+  double K_phi = 0.0;
+  double K_c = 0.0;
+  double extent = 0.0;          // plastic zone on the surface, per unit cone radius
+  bool stagnant_zone = false;
+  std::size_t n = 0;
+  std::string note;             // e.g. a fold warning
+};
+/// Throws ComputeError if the net cannot be built.
+SliplineCoefficients slipline_coefficients(const wgmalt::Cone& cone, double phi,
+                                           double wall_friction, std::size_t n);
+
+/// One C value of a case.
+struct RunResult {
+  double cohesion = 0.0;        // C [Pa]
+  Series force;                 // reference F(z), penetrated rows only
+  std::string origin;           // file it came from
+  bool reused = false;          // a DEM run whose output was up to date
+  double wall_seconds = 0.0;    // DEM cost (0 for external files)
+  std::optional<PowerLawFit> fit;       // F_wet (or F_dry) ~ z^n
+  std::optional<Series> f_c;            // F_wet - F_dry (C > 0)
+  std::optional<MeanSd> d_lb;           // Eq. (14), closed form K_c
+  std::optional<MeanSd> d_lb_slipline;  // Eq. (14) with the slip-line K_c
+  std::optional<PowerLawFit> fit_f_c;   // F_C ~ z^n
+  std::optional<MeanSd> wet_ratio;      // F_wet / Eq. (11)
+  std::vector<std::string> notes;       // statistics that could not be computed, and why
+};
+
+struct CaseResult {
+  StudyCase spec;
+  RatioInputs closed;                        // closed-form coefficients
+  std::optional<SliplineCoefficients> slipline;
+  std::string slipline_error;
+  std::optional<MeanSd> d_malt, d_ts, d_ts_slipline;
+  std::vector<RunResult> runs;               // in the order of spec.cohesion
+};
+
+struct StudyResult {
+  Study study;
+  std::vector<CaseResult> cases;
+  double wall_seconds = 0.0;
+  std::size_t dem_runs = 0, dem_reused = 0, layers_packed = 0, layers_reused = 0;
+};
+
+struct HarnessControl {
+  std::filesystem::path out_dir;                       // DEM runs go to out_dir/dem
+  int threads = 1;
+  std::function<void(const std::string&)> message;     // progress lines; may be empty
+  std::function<void(const std::string&, double)> dem_progress;  // phase, fraction done
+  std::function<bool()> stop_requested;
+};
+
+/// Runs (or reuses) everything and computes the statistics.
+StudyResult run_study(const Study& study, const HarnessControl& ctl);
+
+/// The statistics of one case from its series (exposed for tests: no IO).
+CaseResult analyse_case(const StudyCase& spec, std::vector<RunResult> runs, double window_fraction,
+                        std::optional<SliplineCoefficients> slipline);
+
+/// FNV-1a 64-bit hash as 16 hex digits: stamps of DEM inputs (stable across runs and builds).
+std::string stable_hash(std::string_view text);
+
+}  // namespace granpen::compare

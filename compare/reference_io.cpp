@@ -1,0 +1,183 @@
+#include "compare/reference_io.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/csv.hpp"
+#include "core/error.hpp"
+#include "core/units.hpp"
+
+namespace granpen::compare {
+namespace {
+
+std::string join(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+// Unit factor of a header field, or nullopt if the field carries no recognised unit.
+std::optional<double> header_factor(const std::string& field, Dimension dim) {
+  const HeaderField h = split_header(field);
+  if (h.unit.empty()) return std::nullopt;
+  try {
+    return unit_factor(h.unit, dim, field);
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+}
+
+// Column index: the named one, else the first candidate present (exact header match first,
+// then the header's name part).
+std::size_t pick_column(const std::vector<std::string>& names, const std::string& wanted,
+                        const std::vector<std::string>& candidates, const std::string& role,
+                        const std::string& source) {
+  auto find = [&](const std::string& n) -> std::optional<std::size_t> {
+    for (std::size_t j = 0; j < names.size(); ++j)
+      if (names[j] == n) return j;
+    return std::nullopt;
+  };
+  if (!wanted.empty()) {
+    if (auto j = find(wanted)) return *j;
+    throw InputError(source + ": no " + role + " column '" + wanted + "' (columns: " +
+                     join(names) + ")");
+  }
+  for (const auto& c : candidates)
+    if (auto j = find(c)) return *j;
+  for (const auto& c : candidates)
+    for (std::size_t j = 0; j < names.size(); ++j)
+      if (split_header(names[j]).name == c) return j;
+  throw InputError(source + ": no " + role + " column found (tried " + join(candidates) +
+                   "; columns: " + join(names) + "); name it with depth_column / force_column");
+}
+
+double column_factor(const std::string& field, const std::string& unit_override, Dimension dim,
+                     const std::string& role, const std::string& source) {
+  if (!unit_override.empty()) return unit_factor(unit_override, dim, role + " unit");
+  if (auto f = header_factor(field, dim)) return *f;
+  throw InputError(source + ": the " + role + " column '" + field + "' carries no " +
+                   std::string(dimension_name(dim)) +
+                   " unit in its name (e.g. depth_mm, F_N); give depth_unit / force_unit");
+}
+
+Series finish(Series s, const ReferenceFormat& format, const std::string& source) {
+  if (s.depth.empty()) throw FileError(source + ": no data rows");
+  for (auto& z : s.depth) z += format.depth_offset;
+  for (auto& f : s.force) f *= format.force_sign;
+  return s;
+}
+
+}  // namespace
+
+const std::vector<std::string>& depth_column_candidates() {
+  static const std::vector<std::string> names{"depth_m", "z_p_mm", "z_p_m", "depth", "z_p",
+                                              "zp", "v_zp", "z"};
+  return names;
+}
+
+const std::vector<std::string>& force_column_candidates() {
+  static const std::vector<std::string> names{"F_z_N", "F_N", "force_N", "F_z", "F", "force",
+                                              "v_Fz", "Fz", "F_wet", "F_dry"};
+  return names;
+}
+
+Series parse_force_csv(const std::string& text, const std::string& source,
+                       const ReferenceFormat& format) {
+  const Table t = parse_csv(text, source);
+  const std::size_t jd =
+      pick_column(t.names, format.depth_column, depth_column_candidates(), "depth", source);
+  const std::size_t jf =
+      pick_column(t.names, format.force_column, force_column_candidates(), "force", source);
+  const double kd = column_factor(t.names[jd], format.depth_unit, Dimension::kLength, "depth", source);
+  const double kf = column_factor(t.names[jf], format.force_unit, Dimension::kForce, "force", source);
+  Series s;
+  s.label = std::filesystem::path(source).filename().string();
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    s.depth.push_back(t.columns[jd][i] * kd);
+    s.force.push_back(t.columns[jf][i] * kf);
+  }
+  return finish(std::move(s), format, source);
+}
+
+Series read_force_csv(const std::filesystem::path& path, const ReferenceFormat& format) {
+  return parse_force_csv(read_text_file(path), path.string(), format);
+}
+
+Series parse_liggghts_ave_time(const std::string& text, const std::string& source,
+                               const ReferenceFormat& format) {
+  std::istringstream in(text);
+  std::string line;
+  std::vector<std::string> names;
+  std::size_t jd = 0, jf = 0;
+  double kd = 1.0, kf = 1.0;
+  Series s;
+  s.label = std::filesystem::path(source).filename().string();
+  for (std::size_t number = 1; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto first = line.find_first_not_of(" \t");
+    if (first == std::string::npos) continue;
+    if (line[first] == '#') {
+      std::istringstream h(line.substr(first + 1));
+      std::vector<std::string> fields;
+      for (std::string f; h >> f;) fields.push_back(f);
+      if (!fields.empty() && fields.front() == "TimeStep") {
+        names = fields;
+        jd = pick_column(names, format.depth_column, {"v_zp", "zp", "v_z_p"}, "depth", source);
+        jf = pick_column(names, format.force_column, {"v_Fz", "Fz", "f_cone[3]"}, "force", source);
+        // LIGGGHTS runs in `units si`: metres and newtons unless told otherwise.
+        if (!format.depth_unit.empty()) kd = unit_factor(format.depth_unit, Dimension::kLength, "depth unit");
+        if (!format.force_unit.empty()) kf = unit_factor(format.force_unit, Dimension::kForce, "force unit");
+      }
+      continue;
+    }
+    if (names.empty())
+      throw FileError(source + ":" + std::to_string(number) +
+                      ": data before the '# TimeStep ...' column header of fix ave/time output");
+    std::istringstream row(line);
+    std::vector<double> values;
+    for (std::string tok; row >> tok;) {
+      std::size_t used = 0;
+      double v = 0.0;
+      try {
+        v = std::stod(tok, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != tok.size())
+        throw FileError(source + ":" + std::to_string(number) + ": '" + tok + "' is not a number");
+      if (!std::isfinite(v))
+        throw FileError(source + ":" + std::to_string(number) + ": non-finite value '" + tok + "'");
+      values.push_back(v);
+    }
+    if (values.size() != names.size())
+      throw FileError(source + ":" + std::to_string(number) + ": " + std::to_string(values.size()) +
+                      " values, the header '# " + join(names) + "' has " +
+                      std::to_string(names.size()));
+    s.depth.push_back(values[jd] * kd);
+    s.force.push_back(values[jf] * kf);
+  }
+  if (names.empty())
+    throw FileError(source + ": no '# TimeStep ...' header: not fix ave/time output");
+  return finish(std::move(s), format, source);
+}
+
+Series read_liggghts_ave_time(const std::filesystem::path& path, const ReferenceFormat& format) {
+  return parse_liggghts_ave_time(read_text_file(path), path.string(), format);
+}
+
+Series read_reference(const std::filesystem::path& path, const ReferenceFormat& format) {
+  const std::string text = read_text_file(path);
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    const auto first = line.find_first_not_of(" \t");
+    if (first == std::string::npos) continue;
+    if (line[first] != '#') break;
+    if (line.find("TimeStep") != std::string::npos)
+      return parse_liggghts_ave_time(text, path.string(), format);
+  }
+  return parse_force_csv(text, path.string(), format);
+}
+
+}  // namespace granpen::compare

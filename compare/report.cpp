@@ -1,0 +1,547 @@
+#include "compare/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/citations.hpp"
+#include "core/csv.hpp"
+#include "core/error.hpp"
+#include "core/units.hpp"
+#include "core/version.hpp"
+
+namespace granpen::compare {
+namespace {
+
+// Points of a model line drawn in a plot.
+constexpr std::size_t kModelPoints = 60;
+
+std::string num(double v, int digits = 4) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+std::string pm(const std::optional<MeanSd>& m) {
+  return m ? num(m->mean, 3) + " ± " + num(m->sd, 2) : "–";
+}
+
+std::string fit_text(const std::optional<PowerLawFit>& f) {
+  return f ? num(f->exponent, 3) + " ± " + num(f->exponent_se, 2) : "–";
+}
+
+std::string tag(const CaseResult& c, const RunResult& r) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "_C%g", r.cohesion);
+  return c.spec.name + buf;
+}
+
+double deg(double rad) { return rad / kDegree; }
+
+nlohmann::json opt_json(const std::optional<MeanSd>& m) {
+  if (!m) return nullptr;
+  return {{"mean", m->mean}, {"sd", m->sd}, {"count", m->count}};
+}
+
+nlohmann::json fit_json(const std::optional<PowerLawFit>& f) {
+  if (!f) return nullptr;
+  return {{"exponent", f->exponent}, {"exponent_se", f->exponent_se}, {"prefactor", f->prefactor},
+          {"ln_prefactor_se", f->ln_prefactor_se}, {"r_squared", f->r_squared}, {"points", f->points}};
+}
+
+std::string html_escape(const std::string& s) {
+  std::string o;
+  for (char ch : s) {
+    switch (ch) {
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '&': o += "&amp;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += ch;
+    }
+  }
+  return o;
+}
+
+// Quotes a path for the shell (single quotes, embedded quotes escaped).
+std::string shell_quote(const std::string& s) {
+  std::string o = "'";
+  for (char ch : s) o += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return o + "'";
+}
+
+std::vector<std::string> materials(const StudyResult& r) {
+  std::vector<std::string> m;
+  for (const auto& c : r.cases)
+    if (std::find(m.begin(), m.end(), c.spec.material.name) == m.end()) m.push_back(c.spec.material.name);
+  return m;
+}
+
+// C values (beyond the dry 0) of the cases of one material, in increasing order.
+std::vector<double> wet_values(const StudyResult& r, const std::string& mat) {
+  std::set<double> s;
+  for (const auto& c : r.cases)
+    if (c.spec.material.name == mat)
+      for (const auto& run : c.runs)
+        if (run.cohesion > 0.0) s.insert(run.cohesion);
+  return {s.begin(), s.end()};
+}
+
+const RunResult* run_with(const CaseResult& c, double C) {
+  for (const auto& r : c.runs)
+    if (r.cohesion == C) return &r;
+  return nullptr;
+}
+
+// A gnuplot script that writes one SVG; data inline as datablocks so the script alone
+// reproduces the plot.
+class Plot {
+ public:
+  Plot(std::string file, std::string title, std::string xlabel, std::string ylabel, bool logx,
+       bool logy)
+      : file_(std::move(file)) {
+    head_ << "set terminal svg size 640,440 dynamic enhanced font 'sans,11' background rgb 'white'\n"
+          << "set output '" << file_ << "'\n"
+          << "set title \"" << title << "\"\nset xlabel \"" << xlabel << "\"\nset ylabel \""
+          << ylabel << "\"\nset grid\nset key outside right top\n";
+    if (logx) head_ << "set logscale x\nset format x '10^{%L}'\n";
+    if (logy) head_ << "set logscale y\nset format y '10^{%L}'\n";
+  }
+  // Adds a datablock of columns and a plot clause using it.
+  void add(const std::vector<std::vector<double>>& cols, const std::string& clause) {
+    const std::string name = "$d" + std::to_string(blocks_++);
+    data_ << name << " << EOD\n";
+    const std::size_t rows = cols.empty() ? 0 : cols.front().size();
+    for (std::size_t i = 0; i < rows; ++i) {
+      for (std::size_t j = 0; j < cols.size(); ++j) data_ << (j ? " " : "") << num(cols[j][i], 9);
+      data_ << "\n";
+    }
+    data_ << "EOD\n";
+    if (rows == 0) return;  // nothing to draw
+    clauses_.push_back(name + " " + clause);
+  }
+  [[nodiscard]] bool empty() const { return clauses_.empty(); }
+  [[nodiscard]] std::string script() const {
+    std::string s = head_.str() + data_.str() + "plot ";
+    for (std::size_t i = 0; i < clauses_.size(); ++i) s += (i ? ", \\\n     " : "") + clauses_[i];
+    return s + "\n";
+  }
+  [[nodiscard]] const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+  std::ostringstream head_, data_;
+  std::vector<std::string> clauses_;
+  int blocks_ = 0;
+};
+
+std::vector<double> model_depths(const Series& s) {
+  std::vector<double> z;
+  if (s.depth.empty()) return z;
+  const double lo = s.depth.front(), hi = s.depth.back();
+  if (!(lo > 0.0) || !(hi > lo)) return z;
+  for (std::size_t i = 0; i < kModelPoints; ++i)
+    z.push_back(lo * std::pow(hi / lo, static_cast<double>(i) / (kModelPoints - 1)));
+  return z;
+}
+
+std::vector<double> evaluate(const std::vector<double>& z, const std::function<double(double)>& f) {
+  std::vector<double> v;
+  for (double x : z) v.push_back(f(x));
+  return v;
+}
+
+std::string color(std::size_t i) {
+  static const char* k[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
+                            "#8c564b", "#e377c2", "#17becf"};
+  return k[i % (sizeof k / sizeof k[0])];
+}
+
+std::string cone_title(const CaseResult& c) {
+  return "{/Symbol Q} = " + num(deg(c.spec.cone.half_angle), 3) + "°";
+}
+
+std::vector<double> mm(const std::vector<double>& z) {
+  std::vector<double> v;
+  for (double x : z) v.push_back(1e3 * x);
+  return v;
+}
+
+// Force-depth plots (Figs. 4, 8, 10): one line per cone of `mat`, with its model line.
+Plot force_plot(const StudyResult& r, const std::string& mat, double C, int kind,
+                const std::filesystem::path& dir, const std::string& stem) {
+  static const char* what[] = {"F_{dry}", "F_C", "F_{wet}"};
+  static const char* model[] = {"Eq. (10)", "K_c C S_p", "Eq. (11)"};
+  Plot p((dir / (stem + ".svg")).string(),
+         std::string(what[kind]) + " vs z_p, " + mat + (C > 0 ? ", C = " + num(C) + " Pa" : ""),
+         "z_p [mm]", std::string(what[kind]) + " [N]", true, true);
+  std::size_t i = 0;
+  for (const auto& c : r.cases) {
+    if (c.spec.material.name != mat) continue;
+    const RunResult* run = run_with(c, C);
+    if (!run) continue;
+    const Series* s = kind == 1 ? (run->f_c ? &*run->f_c : nullptr) : &run->force;
+    if (!s) continue;
+    const auto z = model_depths(*s);
+    p.add({mm(s->depth), s->force}, "using 1:2 with lines lw 1.5 lc rgb '" + color(i) +
+                                         "' title '" + cone_title(c) + "'");
+    std::function<double(double)> f;
+    if (kind == 0) f = [&](double x) { return dry_force_eq10(c.closed, x); };
+    if (kind == 1) f = [&](double x) { return cohesive_force(c.closed, C, x); };
+    if (kind == 2) f = [&](double x) { return dry_force_eq10(c.closed, x) + cohesive_force(c.closed, C, x); };
+    p.add({mm(z), evaluate(z, f)}, "using 1:2 with lines dt 2 lw 1.5 lc rgb '" + color(i) + "' title '" +
+                                    model[kind] + "'");
+    if (kind == 0)
+      p.add({mm(z), evaluate(z, [&](double x) { return malt_force(c.closed, x); })},
+            "using 1:2 with lines dt 3 lw 1 lc rgb '" + color(i) + "' title 'MALT, Eq. (1)'");
+    ++i;
+  }
+  return p;
+}
+
+// Ratio plots (Figs. 5, 9): mean +- sd against Theta.
+Plot ratio_plot_fig5(const StudyResult& r, const std::filesystem::path& dir) {
+  Plot p((dir / "fig5_d_malt_d_ts.svg").string(), "D_{MALT} (open) and D_{TS} (filled) vs {/Symbol Q}",
+         "{/Symbol Q} [deg]", "D", true, false);
+  std::size_t i = 0;
+  for (const auto& mat : materials(r)) {
+    std::vector<double> th, a, as, b, bs;
+    std::vector<double> th2;
+    for (const auto& c : r.cases) {
+      if (c.spec.material.name != mat) continue;
+      if (c.d_malt) { th.push_back(deg(c.spec.cone.half_angle)); a.push_back(c.d_malt->mean); as.push_back(c.d_malt->sd); }
+      if (c.d_ts) { th2.push_back(deg(c.spec.cone.half_angle)); b.push_back(c.d_ts->mean); bs.push_back(c.d_ts->sd); }
+    }
+    p.add({th, a, as}, "using 1:2:3 with yerrorlines pt 6 ps 1.2 lc rgb '" + color(i) + "' title '" + mat + " D_{MALT}'");
+    p.add({th2, b, bs}, "using 1:2:3 with yerrorlines pt 7 ps 1.2 lc rgb '" + color(i) + "' title '" + mat + " D_{TS}'");
+    ++i;
+  }
+  p.add({{1.0, 89.0}, {1.0, 1.0}}, "using 1:2 with lines dt 2 lc rgb 'black' title 'D = 1'");
+  return p;
+}
+
+Plot ratio_plot_fig9(const StudyResult& r, const std::string& mat, const std::filesystem::path& dir,
+                     const std::string& stem) {
+  Plot p((dir / (stem + ".svg")).string(), "D_{LB} vs {/Symbol Q}, " + mat, "{/Symbol Q} [deg]",
+         "D_{LB}", false, false);
+  std::size_t i = 0;
+  for (double C : wet_values(r, mat)) {
+    std::vector<double> th, m, s;
+    for (const auto& c : r.cases) {
+      if (c.spec.material.name != mat) continue;
+      const RunResult* run = run_with(c, C);
+      if (run && run->d_lb) { th.push_back(deg(c.spec.cone.half_angle)); m.push_back(run->d_lb->mean); s.push_back(run->d_lb->sd); }
+    }
+    p.add({th, m, s}, "using 1:2:3 with yerrorlines pt 7 lc rgb '" + color(i) + "' title 'C = " + num(C) + " Pa'");
+    ++i;
+  }
+  p.add({{0.0, 90.0}, {1.0, 1.0}}, "using 1:2 with lines dt 2 lc rgb 'black' title 'D_{LB} = 1'");
+  return p;
+}
+
+void render(const Plot& p, const std::filesystem::path& dir, const ReportOptions& opt,
+            ReportFiles& files) {
+  if (p.empty()) return;
+  const std::filesystem::path svg(p.file());
+  const auto script = dir / (svg.stem().string() + ".gp");
+  write_file_atomic(script, p.script());
+  const auto log = dir / (svg.stem().string() + ".log");
+  const std::string cmd = shell_quote(opt.gnuplot) + " " + shell_quote(script.string()) + " > " +
+                          shell_quote(log.string()) + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0 || !std::filesystem::exists(svg)) {
+    std::string msg;
+    try { msg = read_text_file(log); } catch (const FileError&) {}
+    throw ComputeError("gnuplot failed on " + script.string() + " (exit " + std::to_string(rc) +
+                       "): " + msg.substr(0, 400));
+  }
+  std::filesystem::remove(log);
+  files.plots.push_back(svg);
+}
+
+std::string strip_xml_header(const std::string& svg) {
+  const auto pos = svg.find("<svg");
+  return pos == std::string::npos ? svg : svg.substr(pos);
+}
+
+std::string case_rows_md(const CaseResult& c) {
+  std::ostringstream o;
+  for (const auto& run : c.runs) {
+    const bool dry = run.cohesion == 0.0;
+    const double zend = run.force.depth.empty() ? NAN : run.force.depth.back();
+    const double fend = run.force.force.empty() ? NAN : run.force.force.back();
+    const double model = std::isfinite(zend) ? dry_force_eq10(c.closed, zend) + cohesive_force(c.closed, run.cohesion, zend) : NAN;
+    double sl = NAN;
+    if (c.slipline && std::isfinite(zend)) {
+      RatioInputs k = c.closed;
+      k.K_phi = c.slipline->K_phi;
+      k.K_c = c.slipline->K_c;
+      sl = dry_force_eq10(k, zend) + cohesive_force(k, run.cohesion, zend);
+    }
+    o << "| " << num(run.cohesion) << " | " << run.force.size() << " | " << num(zend * 1e3) << " | "
+      << num(fend) << " | " << num(model) << " | " << num(sl) << " | "
+      << (dry ? pm(c.d_malt) : "–") << " | " << (dry ? pm(c.d_ts) : "–") << " | "
+      << (dry ? "–" : pm(run.d_lb)) << " | " << (dry ? "–" : pm(run.d_lb_slipline)) << " | "
+      << fit_text(run.fit) << " | " << (dry ? "–" : fit_text(run.fit_f_c)) << " | "
+      << (run.wall_seconds > 0 ? num(run.wall_seconds, 3) + " s" : "–")
+      << (run.reused ? " (reused)" : "") << " |\n";
+  }
+  return o.str();
+}
+
+const char* kCaseHeader =
+    "| C [Pa] | rows | z_end [mm] | F_ref(z_end) [N] | Eq. 11 [N] | slip line [N] | D_MALT | "
+    "D_TS | D_LB | D_LB (slip line) | n of F | n of F_C | DEM cost |\n"
+    "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+
+std::string coefficient_rows_md(const StudyResult& r) {
+  std::ostringstream o;
+  o << "| case | material | phi [deg] | psi | Theta [deg] | R [mm] | beta [deg] | f(Theta) | K_phi "
+       "closed | K_phi slip line | K_c closed | K_c slip line | slip-line note |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& c : r.cases) {
+    o << "| " << c.spec.name << " | " << c.spec.material.name << " | "
+      << num(deg(c.spec.material.friction_angle)) << " | " << num(c.closed.layer.packing_fraction)
+      << " | " << num(deg(c.spec.cone.half_angle)) << " | " << num(c.spec.cone.radius * 1e3)
+      << " | " << num(deg(wgmalt::stagnant_half_angle(c.spec.material.friction_angle))) << " | "
+      << num(c.closed.f_theta) << " | " << num(c.closed.K_phi) << " | "
+      << (c.slipline ? num(c.slipline->K_phi) : "–") << " | " << num(c.closed.K_c) << " | "
+      << (c.slipline ? num(c.slipline->K_c) : "–") << " | "
+      << (c.slipline ? (c.slipline->note.empty() ? "n = " + std::to_string(c.slipline->n) : c.slipline->note)
+                     : c.slipline_error)
+      << " |\n";
+  }
+  return o.str();
+}
+
+// Minimal Markdown table -> HTML table (the report's tables come from the same text).
+std::string md_table_to_html(const std::string& md) {
+  std::istringstream in(md);
+  std::string line, out = "<table>\n";
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (line.rfind("|---", 0) == 0) continue;
+    std::vector<std::string> cells;
+    std::size_t pos = 1;
+    while (pos < line.size()) {
+      const auto next = line.find('|', pos);
+      if (next == std::string::npos) break;
+      std::string cell = line.substr(pos, next - pos);
+      const auto a = cell.find_first_not_of(' '), b = cell.find_last_not_of(' ');
+      cells.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
+      pos = next + 1;
+    }
+    out += "<tr>";
+    for (const auto& c : cells) out += (header ? "<th>" : "<td>") + html_escape(c) + (header ? "</th>" : "</td>");
+    out += "</tr>\n";
+    header = false;
+  }
+  return out + "</table>\n";
+}
+
+}  // namespace
+
+std::vector<std::string_view> report_citations(const StudyResult& r) {
+  std::vector<std::string_view> k{"iikawa2024", "kang2018", "reissner1924", "sokolovskii1965"};
+  for (const auto& c : r.cases)
+    if (c.spec.dem_case) {
+      for (auto key : {"hertz1882", "mindlin1953", "jiang2015", "tsuji1992", "otsubo2017"}) k.push_back(key);
+      break;
+    }
+  return k;
+}
+
+nlohmann::json study_json(const StudyResult& r) {
+  nlohmann::json j;
+  j["version"] = kVersion;
+  j["citations"] = citations_json(report_citations(r));
+  j["study"] = {{"name", r.study.name}, {"title", r.study.title}, {"source", r.study.source.string()},
+                {"window_fraction", r.study.window_fraction}, {"slipline_n", r.study.slipline_n},
+                {"input", r.study.source_text}};
+  j["cost"] = {{"wall_seconds", r.wall_seconds}, {"dem_runs", r.dem_runs}, {"dem_reused", r.dem_reused},
+               {"layers_packed", r.layers_packed}, {"layers_reused", r.layers_reused}};
+  j["cases"] = nlohmann::json::array();
+  for (const auto& c : r.cases) {
+    nlohmann::json jc{{"name", c.spec.name},
+                      {"material", c.spec.material.name},
+                      {"half_angle_deg", deg(c.spec.cone.half_angle)},
+                      {"radius_m", c.spec.cone.radius},
+                      {"phi_deg", deg(c.spec.material.friction_angle)},
+                      {"packing_fraction", c.closed.layer.packing_fraction},
+                      {"closed_form", {{"K_phi", c.closed.K_phi}, {"K_c", c.closed.K_c}, {"f_theta", c.closed.f_theta}}},
+                      {"D_MALT", opt_json(c.d_malt)},
+                      {"D_TS", opt_json(c.d_ts)},
+                      {"D_TS_slipline", opt_json(c.d_ts_slipline)}};
+    if (c.slipline)
+      jc["slipline"] = {{"K_phi", c.slipline->K_phi}, {"K_c", c.slipline->K_c}, {"n", c.slipline->n},
+                        {"extent_per_R", c.slipline->extent}, {"stagnant_zone", c.slipline->stagnant_zone},
+                        {"note", c.slipline->note}};
+    else
+      jc["slipline"] = {{"error", c.slipline_error}};
+    jc["runs"] = nlohmann::json::array();
+    for (const auto& run : c.runs)
+      jc["runs"].push_back({{"cohesion_Pa", run.cohesion}, {"origin", run.origin}, {"reused", run.reused},
+                            {"wall_seconds", run.wall_seconds}, {"rows", run.force.size()},
+                            {"fit", fit_json(run.fit)}, {"fit_F_C", fit_json(run.fit_f_c)},
+                            {"D_LB", opt_json(run.d_lb)}, {"D_LB_slipline", opt_json(run.d_lb_slipline)},
+                            {"F_wet_over_eq11", opt_json(run.wet_ratio)}, {"notes", run.notes}});
+    j["cases"].push_back(jc);
+  }
+  return j;
+}
+
+std::string markdown_summary(const StudyResult& r) {
+  std::ostringstream o;
+  o << "# Study " << r.study.name << (r.study.title.empty() ? "" : ": " + r.study.title) << "\n\n"
+    << "granpen " << kVersion << ", study file `" << r.study.source.string() << "`. Ratios are mean ± "
+    << "standard deviation over the last " << num(100 * r.study.window_fraction) << " % of the "
+    << "penetrated rows of each series; exponents n of F ~ z^n are least-squares fits of ln F on ln z "
+    << "over the same rows (± standard error). Wall time " << num(r.wall_seconds, 3) << " s; DEM runs "
+    << r.dem_runs << " (reused " << r.dem_reused << "), layers packed " << r.layers_packed
+    << " (reused " << r.layers_reused << ").\n\n## Coefficients\n\n"
+    << coefficient_rows_md(r)
+    << "\nK_phi closed form: Eq. (1) with the reconstructed A(eta, phi) (docs/theory/wg-malt.md); "
+       "slip line: N_q of the weightless axisymmetric net of the cone (`granpen field`). The ratios "
+       "D_MALT, D_TS, D_LB use the closed-form coefficients; D_LB (slip line) uses the net's K_c.\n";
+  for (const auto& c : r.cases) {
+    o << "\n## " << c.spec.name << ": " << c.spec.material.name << ", Theta = "
+      << num(deg(c.spec.cone.half_angle)) << " deg, R = " << num(c.spec.cone.radius * 1e3) << " mm\n\n"
+      << kCaseHeader << case_rows_md(c);
+    for (const auto& run : c.runs)
+      for (const auto& n : run.notes) o << "\n- C = " << num(run.cohesion) << " Pa: " << n;
+    if (!c.slipline_error.empty()) o << "\n- slip line: " << c.slipline_error;
+    o << "\n";
+  }
+  o << "\n## Citations\n\n";
+  for (auto k : report_citations(r)) o << "- " << citation(k).short_form << " [" << k << "]\n";
+  return o.str();
+}
+
+ReportFiles write_reports(const StudyResult& r, const std::filesystem::path& out_dir,
+                          const ReportOptions& opt) {
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir / "series", ec);
+  std::filesystem::create_directories(out_dir / "plots", ec);
+  if (ec) throw FileError("cannot create output folder '" + out_dir.string() + "': " + ec.message());
+  ReportFiles files;
+  // Data: one CSV per series, a results table, the coefficients, the JSON.
+  std::ostringstream res;
+  res << "case,material,half_angle_deg,radius_m,cohesion_Pa,rows,D_MALT_mean,D_MALT_sd,D_TS_mean,"
+         "D_TS_sd,D_LB_mean,D_LB_sd,D_LB_slipline_mean,n_F,n_F_se,n_F_C,n_F_C_se,dem_wall_s,origin\n";
+  auto o = [](const std::optional<MeanSd>& m, bool sd) { return m ? num(sd ? m->sd : m->mean, 8) : std::string(); };
+  for (const auto& c : r.cases) {
+    for (const auto& run : c.runs) {
+      const bool dry = run.cohesion == 0.0;
+      res << c.spec.name << "," << c.spec.material.name << "," << num(deg(c.spec.cone.half_angle), 8) << ","
+          << num(c.spec.cone.radius, 8) << "," << num(run.cohesion, 8) << "," << run.force.size() << ","
+          << (dry ? o(c.d_malt, false) : "") << "," << (dry ? o(c.d_malt, true) : "") << ","
+          << (dry ? o(c.d_ts, false) : "") << "," << (dry ? o(c.d_ts, true) : "") << ","
+          << o(run.d_lb, false) << "," << o(run.d_lb, true) << "," << o(run.d_lb_slipline, false) << ","
+          << (run.fit ? num(run.fit->exponent, 8) : "") << "," << (run.fit ? num(run.fit->exponent_se, 8) : "")
+          << "," << (run.fit_f_c ? num(run.fit_f_c->exponent, 8) : "") << ","
+          << (run.fit_f_c ? num(run.fit_f_c->exponent_se, 8) : "") << "," << num(run.wall_seconds, 6)
+          << ",\"" << run.origin << "\"\n";
+      Table t;
+      t.names = {"depth_m", "F_N", "F_eq11_N"};
+      t.columns = {run.force.depth, run.force.force,
+                   evaluate(run.force.depth, [&](double z) {
+                     return dry_force_eq10(c.closed, z) + cohesive_force(c.closed, run.cohesion, z);
+                   })};
+      write_csv(out_dir / "series" / (tag(c, run) + ".csv"), t);
+      if (run.f_c) {
+        Table f;
+        f.names = {"depth_m", "F_C_N", "KcCSp_N"};
+        f.columns = {run.f_c->depth, run.f_c->force,
+                     evaluate(run.f_c->depth, [&](double z) { return cohesive_force(c.closed, run.cohesion, z); })};
+        write_csv(out_dir / "series" / (tag(c, run) + "_F_C.csv"), f);
+      }
+    }
+  }
+  files.results_csv = out_dir / "results.csv";
+  write_file_atomic(files.results_csv, res.str());
+  std::ostringstream co;
+  co << "case,material,phi_deg,half_angle_deg,radius_m,f_theta,K_phi_closed,K_phi_slipline,K_c_closed,K_c_slipline\n";
+  for (const auto& c : r.cases)
+    co << c.spec.name << "," << c.spec.material.name << "," << num(deg(c.spec.material.friction_angle), 8)
+       << "," << num(deg(c.spec.cone.half_angle), 8) << "," << num(c.spec.cone.radius, 8) << ","
+       << num(c.closed.f_theta, 8) << "," << num(c.closed.K_phi, 8) << ","
+       << (c.slipline ? num(c.slipline->K_phi, 8) : "") << "," << num(c.closed.K_c, 8) << ","
+       << (c.slipline ? num(c.slipline->K_c, 8) : "") << "\n";
+  files.coefficients_csv = out_dir / "coefficients.csv";
+  write_file_atomic(files.coefficients_csv, co.str());
+  files.json = out_dir / "study.json";
+  write_file_atomic(files.json, study_json(r).dump(1) + "\n");
+  const std::string md = markdown_summary(r);
+  files.markdown = out_dir / "summary.md";
+  write_file_atomic(files.markdown, md);
+
+  // Plots (gnuplot SVG), in the order of the paper's figures.
+  const auto pdir = out_dir / "plots";
+  std::vector<std::pair<std::string, std::string>> figures;  // caption, svg
+  auto draw = [&](const Plot& p, const std::string& caption) {
+    if (!opt.plots || p.empty()) return;
+    render(p, pdir, opt, files);
+    figures.emplace_back(caption, read_text_file(p.file()));
+  };
+  for (const auto& mat : materials(r))
+    draw(force_plot(r, mat, 0.0, 0, pdir, "fig4_" + mat),
+         "Fig. 4 analogue: F_dry vs z_p (" + mat + "), reference (solid), Eq. (10) (dashed), MALT Eq. (1) (dotted).");
+  draw(ratio_plot_fig5(r, pdir), "Fig. 5 analogue: D_MALT (Eq. 7) and D_TS (Eq. 9) vs Theta, error bars one standard deviation.");
+  for (const auto& mat : materials(r)) {
+    const auto wets = wet_values(r, mat);
+    for (std::size_t i = 0; i < wets.size(); ++i)
+      draw(force_plot(r, mat, wets[i], 1, pdir, "fig8_" + mat + "_" + std::to_string(i + 1)),
+           "Fig. 8 analogue: F_C = F_wet - F_dry vs z_p (" + mat + ", C = " + num(wets[i]) + " Pa), K_c C S_p dashed.");
+  }
+  for (const auto& mat : materials(r))
+    if (!wet_values(r, mat).empty())
+      draw(ratio_plot_fig9(r, mat, pdir, "fig9_" + mat), "Fig. 9 analogue: D_LB (Eq. 14) vs Theta (" + mat + ").");
+  for (const auto& mat : materials(r)) {
+    const auto wets = wet_values(r, mat);
+    for (std::size_t i = 0; i < wets.size(); ++i)
+      draw(force_plot(r, mat, wets[i], 2, pdir, "fig10_" + mat + "_" + std::to_string(i + 1)),
+           "Fig. 10 analogue: F_wet vs z_p (" + mat + ", C = " + num(wets[i]) + " Pa), Eq. (11) dashed.");
+  }
+
+  // The HTML report: self-contained (inline SVG and CSS, no external resources).
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>granpen study "
+    << html_escape(r.study.name) << "</title>\n<style>\nbody{font-family:sans-serif;max-width:1100px;"
+    << "margin:2em auto;padding:0 1em;color:#222}table{border-collapse:collapse;margin:0.5em 0 1.5em;"
+    << "font-size:0.85em}th,td{border:1px solid #bbb;padding:3px 6px;text-align:right}th{background:#eef}"
+    << "figure{margin:1em 0;display:inline-block;vertical-align:top}figcaption{font-size:0.85em;"
+    << "max-width:640px}pre{background:#f6f6f6;padding:0.5em;overflow-x:auto;font-size:0.8em}"
+    << "</style></head><body>\n<h1>granpen study: " << html_escape(r.study.name) << "</h1>\n";
+  if (!r.study.title.empty()) h << "<p><b>" << html_escape(r.study.title) << "</b></p>\n";
+  h << "<p>granpen " << kVersion << " &middot; " << r.cases.size() << " cases &middot; wall time "
+    << num(r.wall_seconds, 3) << " s &middot; DEM runs " << r.dem_runs << " (reused " << r.dem_reused
+    << ") &middot; ratios over the last " << num(100 * r.study.window_fraction) << " % of each series.</p>\n"
+    << "<h2>Coefficients</h2>\n" << md_table_to_html(coefficient_rows_md(r)) << "<h2>Figures</h2>\n";
+  if (!opt.plots) h << "<p>Plots were switched off for this report.</p>\n";
+  for (const auto& [caption, svg] : figures)
+    h << "<figure>" << strip_xml_header(svg) << "<figcaption>" << html_escape(caption)
+      << "</figcaption></figure>\n";
+  h << "<h2>Cases</h2>\n";
+  for (const auto& c : r.cases) {
+    h << "<h3>" << html_escape(c.spec.name) << ": " << html_escape(c.spec.material.name)
+      << ", &Theta; = " << num(deg(c.spec.cone.half_angle)) << "&deg;, R = " << num(c.spec.cone.radius * 1e3)
+      << " mm</h3>\n" << md_table_to_html(std::string(kCaseHeader) + case_rows_md(c));
+    for (const auto& run : c.runs)
+      for (const auto& n : run.notes) h << "<p>C = " << num(run.cohesion) << " Pa: " << html_escape(n) << "</p>\n";
+  }
+  h << "<h2>Inputs</h2>\n<pre>" << html_escape(r.study.source_text) << "</pre>\n<h2>Citations</h2>\n<ul>\n";
+  for (auto k : report_citations(r)) h << "<li>" << html_escape(std::string(citation(k).short_form)) << " [" << k << "]</li>\n";
+  h << "</ul>\n</body></html>\n";
+  files.html = out_dir / "report.html";
+  write_file_atomic(files.html, h.str());
+  return files;
+}
+
+}  // namespace granpen::compare

@@ -1,0 +1,52 @@
+#pragma once
+// A study: the cases of a comparison (material, cone, C values) and where each case's reference
+// forces come from: a DEM case file run (or reused) by the harness, or external force files
+// (LIGGGHTS output, any CSV of depth and force). Format: docs/harness.md.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "compare/reference_io.hpp"
+#include "compare/series.hpp"
+#include "core/material.hpp"
+#include "core/schema.hpp"
+#include "solver/wg_malt.hpp"
+
+namespace granpen::compare {
+
+struct StudyCase {
+  std::string name;
+  Material material;
+  wgmalt::Cone cone;
+  std::vector<double> cohesion;     // C [Pa]; the first is 0 (the dry run F_C is taken against)
+  std::optional<std::filesystem::path> dem_case;  // DEM case file; cone and C set by the study
+  std::vector<std::filesystem::path> references;  // one force file per C (instead of dem_case)
+  ReferenceFormat format;
+  double wall_friction = 0.0;       // tan(delta) on the cone face for the slip-line net
+  std::optional<double> stop_depth; // DEM stop depth [m]; default: full burial
+  std::optional<double> packing_fraction;  // psi of the model; default: the material's
+};
+
+struct Study {
+  std::string name;
+  std::string title;
+  std::filesystem::path source;
+  std::string source_text;          // the study file as read (copied into the report)
+  double window_fraction = kPaperWindowFraction;
+  std::size_t slipline_n = 0;       // refinement of the slip-line nets
+  std::vector<StudyCase> cases;
+};
+
+/// The declared keys of `[study]` and of each `[cases.NAME]` table.
+const std::vector<ParamSpec>& study_schema();
+const std::vector<ParamSpec>& case_schema();
+
+/// Parses a study; relative paths are resolved against `base_dir`. Throws InputError naming
+/// the file, the case and the key.
+Study parse_study(const std::string& text, const std::string& source,
+                  const std::filesystem::path& base_dir);
+Study load_study(const std::filesystem::path& path);
+
+}  // namespace granpen::compare
