@@ -107,7 +107,7 @@ class Plot {
   Plot(std::string file, std::string title, std::string xlabel, std::string ylabel, bool logx,
        bool logy)
       : file_(std::move(file)) {
-    head_ << "set terminal svg size 640,440 dynamic enhanced font 'sans,11' background rgb 'white'\n"
+    head_ << "set encoding utf8\nset terminal svg size 640,440 dynamic enhanced font 'sans,11' background rgb 'white'\n"
           << "set output '" << file_ << "'\n"
           << "set title \"" << title << "\"\nset xlabel \"" << xlabel << "\"\nset ylabel \""
           << ylabel << "\"\nset grid\nset key outside right top\n";
@@ -127,6 +127,7 @@ class Plot {
     if (rows == 0) return;  // nothing to draw
     clauses_.push_back(name + " " + clause);
   }
+  void set(const std::string& line) { head_ << line << "\n"; }
   [[nodiscard]] bool empty() const { return clauses_.empty(); }
   [[nodiscard]] std::string script() const {
     std::string s = head_.str() + data_.str() + "plot ";
@@ -145,7 +146,9 @@ class Plot {
 std::vector<double> model_depths(const Series& s) {
   std::vector<double> z;
   if (s.depth.empty()) return z;
-  const double lo = s.depth.front(), hi = s.depth.back();
+  // Model lines over the last two decades of depth: the shallow rows are noise in a log plot.
+  constexpr double kDecades = 100.0;
+  const double hi = s.depth.back(), lo = std::max(s.depth.front(), hi / kDecades);
   if (!(lo > 0.0) || !(hi > lo)) return z;
   for (std::size_t i = 0; i < kModelPoints; ++i)
     z.push_back(lo * std::pow(hi / lo, static_cast<double>(i) / (kModelPoints - 1)));
@@ -165,7 +168,7 @@ std::string color(std::size_t i) {
 }
 
 std::string cone_title(const CaseResult& c) {
-  return "{/Symbol Q} = " + num(deg(c.spec.cone.half_angle), 3) + "°";
+  return "Θ = " + num(deg(c.spec.cone.half_angle), 3) + "°";
 }
 
 std::vector<double> mm(const std::vector<double>& z) {
@@ -208,8 +211,9 @@ Plot force_plot(const StudyResult& r, const std::string& mat, double C, int kind
 
 // Ratio plots (Figs. 5, 9): mean +- sd against Theta.
 Plot ratio_plot_fig5(const StudyResult& r, const std::filesystem::path& dir) {
-  Plot p((dir / "fig5_d_malt_d_ts.svg").string(), "D_{MALT} (open) and D_{TS} (filled) vs {/Symbol Q}",
-         "{/Symbol Q} [deg]", "D", true, false);
+  Plot p((dir / "fig5_d_malt_d_ts.svg").string(), "D_{MALT} (open) and D_{TS} (filled) vs Θ",
+         "Θ [deg]", "D", true, false);
+  p.set("set xrange [10:90]\nset xtics (15, 30, 45, 60, 75)");
   std::size_t i = 0;
   for (const auto& mat : materials(r)) {
     std::vector<double> th, a, as, b, bs;
@@ -223,14 +227,15 @@ Plot ratio_plot_fig5(const StudyResult& r, const std::filesystem::path& dir) {
     p.add({th2, b, bs}, "using 1:2:3 with yerrorlines pt 7 ps 1.2 lc rgb '" + color(i) + "' title '" + mat + " D_{TS}'");
     ++i;
   }
-  p.add({{1.0, 89.0}, {1.0, 1.0}}, "using 1:2 with lines dt 2 lc rgb 'black' title 'D = 1'");
+  p.add({{10.0, 90.0}, {1.0, 1.0}}, "using 1:2 with lines dt 2 lc rgb 'black' title 'D = 1'");
   return p;
 }
 
 Plot ratio_plot_fig9(const StudyResult& r, const std::string& mat, const std::filesystem::path& dir,
                      const std::string& stem) {
-  Plot p((dir / (stem + ".svg")).string(), "D_{LB} vs {/Symbol Q}, " + mat, "{/Symbol Q} [deg]",
+  Plot p((dir / (stem + ".svg")).string(), "D_{LB} vs Θ, " + mat, "Θ [deg]",
          "D_{LB}", false, false);
+  p.set("set xrange [0:90]\nset xtics 15");
   std::size_t i = 0;
   for (double C : wet_values(r, mat)) {
     std::vector<double> th, m, s;
