@@ -34,9 +34,6 @@ constexpr long long kDefaultGridN = 101;
 // Surface positions eta = r/R at which --frozen-net compares ln A of the step-by-step (A6)
 // integration with the closed form.
 constexpr int kFrozenEtaPoints = 11;
-// The apex eta = 0 is replaced by eta = 1e-3: ln_A(0, phi) of the closed form did not return in
-// the working tree this was written against (reported; solver/wg_malt.cpp is not ours).
-constexpr double kFrozenEtaMin = 1e-3;
 
 const ParamSpec kPhi{"phi", "friction angle phi", Dimension::kAngle, "deg",
                      Range::closed_open(0.0, kMaxPhi), std::nullopt,
@@ -278,7 +275,7 @@ int run(FieldOptions o) {
     double max_diff = 0.0;
     nlohmann::json rows = nlohmann::json::array();
     for (int i = 0; i < kFrozenEtaPoints; ++i) {
-      const double eta = std::max(kFrozenEtaMin, static_cast<double>(i) / (kFrozenEtaPoints - 1));
+      const double eta = static_cast<double>(i) / (kFrozenEtaPoints - 1);
       const double frozen = wgmalt::ln_A_frozen_path(eta, problem.phi);
       const double closed = wgmalt::ln_A(eta, problem.phi);
       max_diff = std::max(max_diff, std::abs(frozen - closed));

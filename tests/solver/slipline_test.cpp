@@ -106,7 +106,7 @@ TEST(SlipLineCircle, PlanarLimitEqualsStrip) {
 // The frozen-net integration of Eq. (A6) (WG-MALT's planar path) equals the closed form.
 TEST(SlipLineFrozenNet, FrozenPathEqualsClosedForm) {
   for (double phi : {21.0, 30.0})
-    for (double eta : {1e-3, 0.25, 0.5, 0.75, 1.0})
+    for (double eta : {0.0, 0.25, 0.5, 0.75, 1.0})
       EXPECT_NEAR(granpen::wgmalt::ln_A_frozen_path(eta, phi * kDegree),
                   granpen::wgmalt::ln_A(eta, phi * kDegree), 1e-6)
           << phi << " " << eta;
