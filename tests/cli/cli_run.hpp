@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace granpen::test {
 
@@ -30,9 +31,10 @@ inline CliResult run_granpen(const std::string& args, const std::filesystem::pat
   return r;
 }
 
-/// A fresh, empty scratch folder for one test.
+/// A fresh, empty scratch folder for one test (unique per process: ctest runs tests in parallel).
 inline std::filesystem::path scratch_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("granpen_cli_" + name);
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("granpen_cli_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

@@ -15,7 +15,6 @@ namespace granpen::test {
 namespace {
 
 using ::testing::HasSubstr;
-using ::testing::MatchesRegex;
 
 const char* kCone = "--half-angle 30deg --radius 28.6mm";
 
@@ -45,20 +44,10 @@ struct BadInput {
   const char* message;
 };
 
-class ModelBadInput : public ::testing::TestWithParam<BadInput> {};
-
-TEST_P(ModelBadInput, OneLineErrorNonZeroExitNoFile) {
-  const auto dir = scratch_dir("model_bad");
-  const auto r = run_granpen(std::string("model ") + GetParam().args + " --out c.csv", dir);
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_THAT(r.output, HasSubstr(GetParam().message));
-  EXPECT_EQ(line_count(r.output), 1u) << r.output;
-  EXPECT_TRUE(std::filesystem::is_empty(dir)) << "partial output left behind";
-}
-
-INSTANTIATE_TEST_SUITE_P(
-    Messages, ModelBadInput,
-    ::testing::Values(
+// Every bad value gives one line naming the parameter, its value and the range, a non-zero exit,
+// and leaves no file behind.
+TEST(ModelCli, BadInputOneLineErrorNonZeroExitNoFile) {
+  const BadInput cases[] = {
         BadInput{"--material angular --friction-angle 95deg --half-angle 30deg --radius 1mm",
                  "friction angle phi = 95 deg must be in (0, 60] deg"},
         BadInput{"--material angular --friction-angle 0deg --half-angle 30deg --radius 1mm",
@@ -86,7 +75,17 @@ INSTANTIATE_TEST_SUITE_P(
                  "points = -3 must be in [2, 1e+07]"},
         BadInput{"--material nosuch --half-angle 30deg --radius 1mm",
                  "material 'nosuch' is neither a built-in material"},
-        BadInput{"--half-angle 30deg --radius 1mm", "no --friction-angle"}));
+        BadInput{"--half-angle 30deg --radius 1mm", "no --friction-angle"}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.args);
+    const auto dir = scratch_dir("model_bad");
+    const auto r = run_granpen(std::string("model ") + c.args + " --out c.csv", dir);
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_THAT(r.output, HasSubstr(c.message));
+    EXPECT_EQ(line_count(r.output), 1u) << r.output;
+    EXPECT_TRUE(std::filesystem::is_empty(dir)) << "partial output left behind";
+  }
+}
 
 TEST(ModelCli, MaterialFileErrorsNameKeyAndFile) {
   const auto dir = scratch_dir("model_toml");
