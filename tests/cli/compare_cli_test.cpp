@@ -1,0 +1,91 @@
+// `granpen compare` as a user meets it, on a study whose references are CSV files (fast):
+// outputs, the ratios of synthetic references, one-line errors and exit codes.
+#include <filesystem>
+#include <fstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_run.hpp"
+#include "core/atomic_file.hpp"
+#include "core/csv.hpp"
+
+namespace granpen::test {
+namespace {
+
+using ::testing::HasSubstr;
+
+// F_dry = 2 (Eq. 10 for SPHERICAL, Theta = 30 deg, R = 12 mm: f = 1, K_phi psi rho g pi/3 tan^2)
+// and F_wet = F_dry + 0.5 K_c C S_p, written in the shared benchmark's z_p_mm format.
+void write_references(const std::filesystem::path& dir) {
+  const double kphi = 11.694130, kc = 27.859160;  // `granpen model`, phi = 21 deg
+  const double t2 = 1.0 / 3.0, rho_psi_g = 2500.0 * 0.6 * 9.8, C = 96.0, pi = 3.14159265358979;
+  std::ofstream dry(dir / "dry.csv"), wet(dir / "wet.csv");
+  dry << "step,z_p_mm,F_z_N\n";
+  wet << "# z in mm, force in N\nz_p_mm,F_z_N\n";
+  for (int i = 0; i <= 100; ++i) {
+    const double z = 0.2e-3 * i;  // up to 20 mm < burial depth 20.78 mm
+    const double fd = 2.0 * kphi * rho_psi_g * pi * z * z * z * t2 / 3.0;
+    const double fc = 0.5 * kc * C * pi * z * z * t2;
+    dry << i << "," << z * 1e3 << "," << fd << "\n";
+    wet << z * 1e3 << "," << fd + fc << "\n";
+  }
+}
+
+const char* kStudy = R"([study]
+name = "csv"
+slipline_n = 20
+[cases.s30]
+material = "spherical"
+half_angle = "30 deg"
+radius = "12 mm"
+cohesion = ["0 Pa", "96 Pa"]
+reference = ["dry.csv", "wet.csv"]
+)";
+
+TEST(CompareCli, CsvReferencesGiveTheirRatiosAndAReport) {
+  const auto dir = scratch_dir("compare_ok");
+  write_references(dir);
+  std::ofstream(dir / "study.toml") << kStudy;
+  const auto r = run_granpen("compare study.toml --out-dir out --quiet", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("report: out/report.html"));
+  const auto j = nlohmann::json::parse(read_text_file(dir / "out/study.json"));
+  EXPECT_NEAR(j["cases"][0]["D_TS"]["mean"].get<double>(), 2.0, 1e-4);
+  EXPECT_NEAR(j["cases"][0]["D_MALT"]["mean"].get<double>(), 2.0, 1e-4);
+  EXPECT_NEAR(j["cases"][0]["runs"][1]["D_LB"]["mean"].get<double>(), 0.5, 1e-4);
+  EXPECT_NEAR(j["cases"][0]["runs"][0]["fit"]["exponent"].get<double>(), 3.0, 1e-6);
+  EXPECT_NEAR(j["cases"][0]["runs"][1]["fit_F_C"]["exponent"].get<double>(), 2.0, 1e-6);
+  for (const char* f : {"report.html", "summary.md", "results.csv", "coefficients.csv",
+                        "series/s30_C96_F_C.csv", "plots/fig4_SPHERICAL.svg", "plots/fig9_SPHERICAL.svg"})
+    EXPECT_TRUE(std::filesystem::exists(dir / "out" / f)) << f;
+}
+
+TEST(CompareCli, MalformedReferenceIsOneLineNamingFileAndLine) {
+  const auto dir = scratch_dir("compare_bad_csv");
+  write_references(dir);
+  std::ofstream(dir / "wet.csv", std::ios::app) << "20.2,oops\n";
+  std::ofstream(dir / "study.toml") << kStudy;
+  const auto r = run_granpen("compare study.toml --out-dir out --quiet", dir);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("wet.csv:104"));
+  EXPECT_EQ(line_count(r.output), 2u) << r.output;  // the banner and the error line
+  EXPECT_FALSE(std::filesystem::exists(dir / "out/report.html"));
+}
+
+TEST(CompareCli, BadStudyAndMissingFiles) {
+  const auto dir = scratch_dir("compare_bad_study");
+  std::ofstream(dir / "study.toml") << "[cases.a]\nmaterial = \"angular\"\nhalf_angle = \"30 deg\"\n"
+                                       "radius = \"-3 mm\"\nreference = \"a.csv\"\n";
+  auto r = run_granpen("compare study.toml", dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("cone radius R"));
+  EXPECT_EQ(line_count(r.output), 1u) << r.output;
+  r = run_granpen("compare missing.toml", dir);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.output, HasSubstr("missing.toml"));
+}
+
+}  // namespace
+}  // namespace granpen::test
