@@ -6,6 +6,7 @@
 #include <mutex>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
@@ -217,26 +218,65 @@ double K_phi_adaptive(double phi) {
   return 2.0 * reissner_nq(phi) * integral;
 }
 
+namespace {
+
+// The fixed rule's nodes do not depend on phi (the eta nodes are fixed, and the fan pieces depend
+// on eta only), so their positions, weights, sin(theta) and 2 sin^2(theta/2) = 1 - cos(theta) are
+// tabulated once; per phi only e^{t theta} remains to evaluate at each node.
+struct FastRule {
+  struct EtaNode { double eta, weight; std::size_t first, last; };  // weight includes d eta = 2u du
+  struct FanNode { double theta, weight, sin_theta, one_minus_cos; };
+  std::vector<EtaNode> eta_nodes;
+  std::vector<FanNode> fan_nodes;
+
+  FastRule() {
+    const gsl_integration_glfixed_table* eta_rule = gl_table(kFastEtaNodes);
+    const gsl_integration_glfixed_table* fan_rule = gl_table(kFastFanNodes);
+    for (std::size_t i = 0; i < kFastEtaNodes; ++i) {
+      double u = 0.0, wu = 0.0;
+      gsl_integration_glfixed_point(0.0, 1.0, i, &u, &wu, eta_rule);
+      EtaNode e{u * u, wu * 2.0 * u, fan_nodes.size(), 0};
+      for_each_fan_piece(e.eta, [&](double lo, double hi) {
+        for (std::size_t k = 0; k < kFastFanNodes; ++k) {
+          double th = 0.0, w = 0.0;
+          gsl_integration_glfixed_point(lo, hi, k, &th, &w, fan_rule);
+          const double half = std::sin(th / 2.0);
+          fan_nodes.push_back({th, w, std::sin(th), 2.0 * half * half});
+        }
+      });
+      e.last = fan_nodes.size();
+      eta_nodes.push_back(e);
+    }
+  }
+};
+
+const FastRule& fast_rule() {
+  static const FastRule rule;
+  return rule;
+}
+
+}  // namespace
+
 double K_phi_uncached(double phi) {
   check_phi(phi);
-  // eta = u^2 grades the nodes towards the apex, where A varies fastest.
-  const gsl_integration_glfixed_table* eta_rule = gl_table(kFastEtaNodes);
-  const gsl_integration_glfixed_table* fan_rule = gl_table(kFastFanNodes);
+  const FastRule& rule = fast_rule();
+  const double t = std::tan(phi);
+  const double beta = stagnant_half_angle(phi);
+  const double cot_beta = 1.0 / std::tan(beta);
   double sum = 0.0;
-  for (std::size_t i = 0; i < kFastEtaNodes; ++i) {
-    double u = 0.0, wu = 0.0;
-    gsl_integration_glfixed_point(0.0, 1.0, i, &u, &wu, eta_rule);
-    const double eta = u * u;
-    const FanPath path(eta, phi);
+  for (const auto& e : rule.eta_nodes) {
+    const FanPath path(e.eta, phi);
     double fan_integral = 0.0;
-    for_each_fan_piece(eta, [&](double lo, double hi) {
-      for (std::size_t k = 0; k < kFastFanNodes; ++k) {
-        double th = 0.0, w = 0.0;
-        gsl_integration_glfixed_point(lo, hi, k, &th, &w, fan_rule);
-        fan_integral += w * path.fan(th);
-      }
-    });
-    sum += wu * 2.0 * u * eta * std::exp(path.ln_A(fan_integral, phi));
+    for (std::size_t k = e.first; k < e.last; ++k) {
+      const auto& n = rule.fan_nodes[k];
+      const double em1 = std::expm1(t * n.theta);  // e^{t theta} - 1
+      const double et = em1 + 1.0;
+      // r/R = eta + (1 - eta)[1 - e^{t theta} cos theta + e^{t theta} sin theta cot beta], with
+      // 1 - e^{t theta} cos theta = -(e^{t theta} - 1) + e^{t theta}(1 - cos theta) (see fan_radius).
+      const double r = e.eta + (1.0 - e.eta) * (-em1 + et * n.one_minus_cos + et * n.sin_theta * cot_beta);
+      fan_integral += n.weight * n.sin_theta * path.rho0 * et / r;
+    }
+    sum += e.weight * e.eta * std::exp(path.ln_A(fan_integral, phi));
   }
   return 2.0 * reissner_nq(phi) * sum;
 }
