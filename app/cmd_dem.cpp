@@ -2,7 +2,7 @@
 //   pack CASE.toml            random insertion, settling, switch, relax, trim -> layer.dump
 //   penetrate CASE.toml --layer L   cone penetration -> force_depth.csv, summary.json
 //   import DUMP               statistics of a LIGGGHTS/LAMMPS dump (+ VTP for ParaView)
-//   repose CASE.toml          (not implemented yet: says so and exits non-zero)
+//   repose CASE.toml          sand pile on a disk (Fig. 3) -> angle of repose, pile.vtp
 #include <unistd.h>
 
 #include <atomic>
@@ -111,6 +111,21 @@ int run_import(const DemOptions& o) {
   return kExitOk;
 }
 
+int run_repose(const DemOptions& o) {
+  const dem::DemCase c = load(o);
+  const auto ctl = control(o);
+  const dem::ReposeResult r = dem::repose(c, ctl);
+  if (ctl.progress) std::cerr << "\n";
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  std::cout << "poured " << r.poured << ", " << r.on_disk << " on the disk of radius "
+            << c.repose.disk_radius * 1e3 << " mm\npile height " << r.pile_height * 1e3
+            << " mm: angle of repose atan(H/R) = " << r.angle_height * kDeg
+            << " deg (profile fit " << r.angle_fit * kDeg << " deg)\n"
+            << r.steps << " steps (" << r.simulated_time << " s simulated) in " << r.wall_seconds
+            << " s\nwrote " << (std::filesystem::path(o.out) / "summary.json").string() << "\n";
+  return kExitOk;
+}
+
 const Registration reg{"dem", 40, [](CLI::App& parent) -> Runner {
   auto* sub = parent.add_subcommand("dem", "discrete-element engine: pack a layer, push the cone");
   sub->require_subcommand(1);
@@ -132,14 +147,14 @@ const Registration reg{"dem", 40, [](CLI::App& parent) -> Runner {
   auto* im = sub->add_subcommand("import", "read a LIGGGHTS/LAMMPS dump: statistics and VTP");
   im->add_option("dump", o->dump, "text dump with columns id type radius x y z")->required();
   im->add_option("--out,-o", o->out, "output folder");
-  auto* rp = sub->add_subcommand("repose", "sand-pile angle of repose (Fig. 3): not implemented yet");
-  rp->add_option("case", o->case_file, "DEM case TOML")->required();
+  auto* rp = sub->add_subcommand("repose", "sand pile poured on a disk: angle of repose (Fig. 3)");
+  rp->add_option("case", o->case_file, "DEM case TOML (docs/dem-case.md, [repose])")->required();
+  common(rp);
   return [o, pk, pe, im, rp]() -> int {
     if (pk->parsed()) return run_pack(*o);
     if (pe->parsed()) return run_penetrate(*o);
     if (im->parsed()) return run_import(*o);
-    if (rp->parsed())
-      throw ComputeError("dem repose is not implemented yet (see docs/dem.md)");
+    if (rp->parsed()) return run_repose(*o);
     return kExitInputError;
   };
 }};

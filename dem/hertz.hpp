@@ -13,11 +13,16 @@ namespace granpen::dem {
 struct ElasticPair {
   double e_eff = 0.0;  // E* = 1 / ((1-nu1^2)/E1 + (1-nu2^2)/E2)
   double g_eff = 0.0;  // G* = 1 / (2(2-nu1)(1+nu1)/E1 + 2(2-nu2)(1+nu2)/E2)
+  // Precomputed for the contact kernel: 2 sqrt(5/6) sqrt(2 E*) and 2 sqrt(5/6) sqrt(8 G*), so
+  // that gamma_n, gamma_t cost one square root per contact instead of two.
+  double damp_n = 0.0, damp_t = 0.0;
 };
 
 inline ElasticPair elastic_pair(double youngs, double poisson) {
-  return {youngs / (2.0 * (1.0 - poisson * poisson)),
-          youngs / (4.0 * (2.0 - poisson) * (1.0 + poisson))};
+  constexpr double kTwoSqrtFiveSixths = 1.8257418583505538;  // 2 sqrt(5/6)
+  const double e = youngs / (2.0 * (1.0 - poisson * poisson));
+  const double g = youngs / (4.0 * (2.0 - poisson) * (1.0 + poisson));
+  return {e, g, kTwoSqrtFiveSixths * std::sqrt(2.0 * e), kTwoSqrtFiveSixths * std::sqrt(8.0 * g)};
 }
 
 /// xi = ln e / sqrt(ln^2 e + pi^2) (negative for e < 1); Eq. (4), Iikawa & Katsuragi (2024).
@@ -38,12 +43,10 @@ struct HertzCoefficients {
 /// effective radius `r_eff`, effective mass `m_eff`.
 inline HertzCoefficients hertz_coefficients(const ElasticPair& el, double xi, double r_eff,
                                             double m_eff, double delta) {
-  constexpr double kTwoSqrtFiveSixths = 1.8257418583505538;  // 2 sqrt(5/6)
+  // S_n = 2 E* a, S_t = 8 G* a with a = sqrt(r* delta): sqrt(S m*) = sqrt(2 E*) sqrt(a m*).
   const double a = std::sqrt(r_eff * delta);
-  const double sn = 2.0 * el.e_eff * a;
-  const double st = 8.0 * el.g_eff * a;
-  return {4.0 / 3.0 * el.e_eff * a, st, -kTwoSqrtFiveSixths * xi * std::sqrt(sn * m_eff),
-          -kTwoSqrtFiveSixths * xi * std::sqrt(st * m_eff)};
+  const double sq = -xi * std::sqrt(a * m_eff);
+  return {4.0 / 3.0 * el.e_eff * a, 8.0 * el.g_eff * a, el.damp_n * sq, el.damp_t * sq};
 }
 
 /// Eq. (3), Iikawa & Katsuragi (2024): normal force magnitude on i along n (n points from j to

@@ -98,6 +98,34 @@ void System::set_model(const ContactModel& model) {
   force_rebuild_ = true;  // the cutoff may change (bond reach)
 }
 
+void System::add_particles(const Particles& more) {
+  const std::size_t n0 = p_.size(), k = more.size();
+  if (k == 0) return;
+  auto append = [](auto& dst, const auto& src) { dst.insert(dst.end(), src.begin(), src.end()); };
+  append(p_.x, more.x); append(p_.y, more.y); append(p_.z, more.z);
+  append(p_.vx, more.vx); append(p_.vy, more.vy); append(p_.vz, more.vz);
+  append(p_.wx, more.wx); append(p_.wy, more.wy); append(p_.wz, more.wz);
+  append(p_.radius, more.radius); append(p_.mass, more.mass); append(p_.id, more.id);
+  const std::size_t n = n0 + k;
+  for (auto* v : {&p_.fx, &p_.fy, &p_.tx, &p_.ty, &p_.tz}) v->resize(n, 0.0);
+  p_.fz.resize(n);
+  inv_mass_.resize(n);
+  inv_inertia_.resize(n);
+  for (std::size_t i = n0; i < n; ++i) {
+    p_.fz[i] = -p_.mass[i] * cfg_.gravity;
+    inv_mass_[i] = 1.0 / p_.mass[i];
+    inv_inertia_[i] = 1.0 / (kInertiaFactor * p_.mass[i] * p_.radius[i] * p_.radius[i]);
+    p_.x[i] -= cfg_.width_x * std::floor(p_.x[i] / cfg_.width_x);
+    p_.y[i] -= cfg_.width_y * std::floor(p_.y[i] / cfg_.width_y);
+  }
+  x0_.resize(n); y0_.resize(n); z0_.resize(n);
+  for (std::size_t i = n0; i < n; ++i) { x0_[i] = p_.x[i]; y0_[i] = p_.y[i]; z0_[i] = p_.z[i]; }
+  floor_hist_.resize(n * static_cast<std::size_t>(model_.wall_stride), 0.0);
+  cone_hist_.resize(n * static_cast<std::size_t>(model_.wall_stride), 0.0);
+  nbr_start_.resize(n + 1, nbr_start_.empty() ? 0U : nbr_start_.back());  // no rows yet
+  force_rebuild_ = true;
+}
+
 double System::cutoff(double ri, double rj) const {
   const double reach = model_.cohesive ? model_.bond.range * (ri + rj) : 0.0;
   return ri + rj + reach + cfg_.skin;
@@ -276,10 +304,9 @@ void System::rebuild() {
 }
 
 template <RollingModel R, bool Twist, bool Bond>
-void System::pair_forces() {
+void System::pair_rows(std::size_t t, std::size_t& bad) {
+  // Runs inside the step's parallel region (orphaned work-sharing loop).
   const std::size_t n = p_.size();
-  const int nt = cfg_.threads;
-  if (thread_buf_.size() != static_cast<std::size_t>(nt)) thread_buf_.resize(static_cast<std::size_t>(nt));
   const double lx = cfg_.width_x, ly = cfg_.width_y, dt = cfg_.timestep;
   const auto stride = static_cast<std::size_t>(model_.stride);
   const ContactModel& m = model_;
@@ -295,14 +322,8 @@ void System::pair_forces() {
   const std::uint32_t* __restrict nj = nbr_j_.data();
   double* __restrict hist = hist_.data();
   const double max_ov = cfg_.max_overlap;
-  std::size_t bad = std::numeric_limits<std::size_t>::max();
-
-#pragma omp parallel num_threads(nt) reduction(min : bad)
   {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    std::vector<double>& buf = thread_buf_[t];
-    buf.assign(n * kForceComponents, 0.0);
-    double* __restrict f = buf.data();
+    double* __restrict f = thread_buf_[t].data();  // zeroed by the previous wall pass
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3 xi{px[i], py[i], pz[i]};
@@ -403,23 +424,23 @@ void System::pair_forces() {
       fo[3] += ti.x; fo[4] += ti.y; fo[5] += ti.z;
     }
   }
-  if (bad != std::numeric_limits<std::size_t>::max())
-    diverged(bad, "overlap beyond " + format_number(cfg_.max_overlap) + " of the smaller radius");
 }
 
-template <RollingModel R, bool Twist>
-void System::wall_forces() {
+template <RollingModel R, bool Twist, bool Kick>
+void System::wall_rows(std::size_t t, std::size_t& bad, std::size_t& bad_speed) {
+  // Runs inside the step's parallel region: sums the per-thread pair buffers (and zeroes them
+  // for the next pass), adds gravity, floor and cone, and with Kick the second half kick.
   const std::size_t n = p_.size();
-  const int nt = cfg_.threads;
   const double dt = cfg_.timestep, g = cfg_.gravity;
   const ContactModel& m = model_;
   const auto ws = static_cast<std::size_t>(m.wall_stride);
   const bool have_cone = cone_.has_value();
   const ConeState cone = have_cone ? *cone_ : ConeState{};
   const double cone_top = cone.tip.z + cone.geometry.top();
-  thread_cone_force_.assign(static_cast<std::size_t>(nt), Vec3{});
-  thread_cone_torque_.assign(static_cast<std::size_t>(nt), Vec3{});
-  std::size_t bad = std::numeric_limits<std::size_t>::max();
+  const double half = 0.5 * dt;
+  const bool disk = cfg_.floor_radius > 0.0;
+  const double disk_r2 = cfg_.floor_radius * cfg_.floor_radius;
+  constexpr double kMaxSpeed2 = kMaxSpeed * kMaxSpeed;
   const double max_ov = cfg_.max_overlap;
 
   // One wall contact (floor or cone) of particle i: normal `nrm` from the wall to the centre,
@@ -463,22 +484,30 @@ void System::wall_forces() {
     }
   };
 
-#pragma omp parallel num_threads(nt) reduction(min : bad)
   {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
     Vec3 cf, ct;
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       double acc[kForceComponents] = {0, 0, 0, 0, 0, 0};
-      for (const auto& b : thread_buf_)
-        for (int k = 0; k < kForceComponents; ++k) acc[k] += b[kForceComponents * i + static_cast<std::size_t>(k)];
+      for (auto& b : thread_buf_) {  // fixed thread order: deterministic sum
+        double* bi = b.data() + kForceComponents * i;
+        for (int k = 0; k < kForceComponents; ++k) {
+          acc[k] += bi[k];
+          bi[k] = 0.0;
+        }
+      }
       Vec3 f{acc[0], acc[1], acc[2] - p_.mass[i] * g};
       Vec3 tq{acc[3], acc[4], acc[5]};
       const double ri = p_.radius[i];
       // floor z = 0
       double* hf = &floor_hist_[i * ws];
       const double zf = p_.z[i];
-      if (zf < ri) {
+      bool on_floor = zf < ri;
+      if (disk && on_floor) {
+        const double ex = p_.x[i] - cfg_.floor_cx, ey = p_.y[i] - cfg_.floor_cy;
+        on_floor = ex * ex + ey * ey <= disk_r2;
+      }
+      if (on_floor) {
         const double delta = ri - zf;
         if (delta > max_ov * ri) bad = std::min(bad, i);
         Vec3 fw, tw;
@@ -518,34 +547,72 @@ void System::wall_forces() {
       p_.fx[i] = f.x; p_.fy[i] = f.y; p_.fz[i] = f.z;
       p_.tx[i] = tq.x; p_.ty[i] = tq.y; p_.tz[i] = tq.z;
       if (!std::isfinite(f.x + f.y + f.z + tq.x + tq.y + tq.z)) bad = std::min(bad, i);
+      if constexpr (Kick) {
+        const double a = half * inv_mass_[i], b = half * inv_inertia_[i];
+        const double ux = p_.vx[i] + a * f.x, uy = p_.vy[i] + a * f.y, uz = p_.vz[i] + a * f.z;
+        p_.vx[i] = ux; p_.vy[i] = uy; p_.vz[i] = uz;
+        p_.wx[i] += b * tq.x; p_.wy[i] += b * tq.y; p_.wz[i] += b * tq.z;
+        if (!(ux * ux + uy * uy + uz * uz < kMaxSpeed2)) bad_speed = std::min(bad_speed, i);
+      }
     }
-    thread_cone_force_[t] = cf;
-    thread_cone_torque_[t] = ct;
+    slots_[t].cone_force = cf;
+    slots_[t].cone_torque = ct;
   }
-  if (have_cone) {
-    Vec3 cf, ct;
-    for (std::size_t t = 0; t < thread_cone_force_.size(); ++t) {
-      cf += thread_cone_force_[t];
-      ct += thread_cone_torque_[t];
-    }
+}
+
+template <RollingModel R, bool Twist, bool Bond, bool Kick>
+void System::force_pass() {
+  // One parallel region: pair forces into per-thread buffers, barrier, then per particle the
+  // buffer sum, gravity, walls, cone and (Kick) the second half kick of velocity Verlet.
+  const std::size_t n = p_.size();
+  const auto nt = static_cast<std::size_t>(cfg_.threads);
+  if (thread_buf_.size() != nt) thread_buf_.resize(nt);
+  for (auto& b : thread_buf_)
+    if (b.size() != n * kForceComponents) b.assign(n * kForceComponents, 0.0);
+  if (slots_.size() != nt) slots_.resize(nt);
+#pragma omp parallel num_threads(cfg_.threads)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+    std::size_t bad_pair = kNone, bad_wall = kNone, bad_speed = kNone;
+    pair_rows<R, Twist, Bond>(t, bad_pair);  // ends with the loop's implicit barrier
+    wall_rows<R, Twist, Kick>(t, bad_wall, bad_speed);
+    slots_[t].bad_pair = bad_pair;
+    slots_[t].bad_wall = bad_wall;
+    slots_[t].bad_speed = bad_speed;
+  }
+  std::size_t bad_pair = std::numeric_limits<std::size_t>::max(), bad_wall = bad_pair,
+              bad_speed = bad_pair;
+  Vec3 cf, ct;
+  for (const auto& s : slots_) {
+    bad_pair = std::min(bad_pair, s.bad_pair);
+    bad_wall = std::min(bad_wall, s.bad_wall);
+    bad_speed = std::min(bad_speed, s.bad_speed);
+    cf += s.cone_force;
+    ct += s.cone_torque;
+  }
+  if (cone_) {
     cone_->force = cf;
     cone_->torque = ct;
   }
-  if (bad != std::numeric_limits<std::size_t>::max())
-    diverged(bad, "non-finite force or wall overlap beyond " + format_number(cfg_.max_overlap) +
-                      " of its radius");
+  if (bad_pair != std::numeric_limits<std::size_t>::max())
+    diverged(bad_pair, "overlap beyond " + format_number(cfg_.max_overlap) + " of the smaller radius");
+  if (bad_wall != std::numeric_limits<std::size_t>::max())
+    diverged(bad_wall, "non-finite force or wall overlap beyond " + format_number(cfg_.max_overlap) +
+                           " of its radius");
+  if (bad_speed != std::numeric_limits<std::size_t>::max())
+    diverged(bad_speed, "speed above " + format_number(kMaxSpeed) + " m/s (energy blow-up)");
 }
 
-void System::compute_forces() {
-  if (needs_rebuild()) rebuild();
+template <bool Kick>
+void System::dispatch_forces() {
   const bool tw = model_.twisting == TwistingModel::kJiang;
   const bool bond = model_.cohesive;
   auto run = [this](auto rolling_tag, auto twist_tag, auto bond_tag) {
     constexpr RollingModel R = decltype(rolling_tag)::value;
     constexpr bool T = decltype(twist_tag)::value;
     constexpr bool B = decltype(bond_tag)::value;
-    pair_forces<R, T, B>();
-    wall_forces<R, T>();
+    force_pass<R, T, B, Kick>();
   };
   using RN = std::integral_constant<RollingModel, RollingModel::kNone>;
   using RJ = std::integral_constant<RollingModel, RollingModel::kJiang>;
@@ -563,12 +630,19 @@ void System::compute_forces() {
   }
 }
 
+void System::compute_forces() {
+  if (needs_rebuild()) rebuild();
+  dispatch_forces<false>();
+}
+
 void System::step() {
   const std::size_t n = p_.size();
   const double dt = cfg_.timestep, half = 0.5 * dt;
   const double lx = cfg_.width_x, ly = cfg_.width_y;
-  // first half kick and drift
-#pragma omp parallel for num_threads(cfg_.threads) schedule(static)
+  const double lim2 = 0.25 * cfg_.skin * cfg_.skin;
+  // First half kick and drift, fused with the neighbour-list displacement check (one region).
+  bool moved = false;
+#pragma omp parallel for num_threads(cfg_.threads) schedule(static) reduction(|| : moved)
   for (std::size_t i = 0; i < n; ++i) {
     const double a = half * inv_mass_[i], b = half * inv_inertia_[i];
     p_.vx[i] += a * p_.fx[i]; p_.vy[i] += a * p_.fy[i]; p_.vz[i] += a * p_.fz[i];
@@ -577,25 +651,16 @@ void System::step() {
     double y = p_.y[i] + dt * p_.vy[i];
     if (x < 0.0) x += lx; else if (x >= lx) x -= lx;
     if (y < 0.0) y += ly; else if (y >= ly) y -= ly;
-    p_.x[i] = x; p_.y[i] = y;
-    p_.z[i] += dt * p_.vz[i];
+    const double z = p_.z[i] + dt * p_.vz[i];
+    p_.x[i] = x; p_.y[i] = y; p_.z[i] = z;
+    const double dx = wrap_delta(x - x0_[i], lx), dy = wrap_delta(y - y0_[i], ly), dz = z - z0_[i];
+    moved = moved || (dx * dx + dy * dy + dz * dz > lim2);
   }
   if (cone_) cone_->tip += cone_->velocity * dt;
   time_ += dt;
   ++steps_;
-  compute_forces();
-  std::size_t bad = std::numeric_limits<std::size_t>::max();
-  constexpr double kMaxSpeed2 = kMaxSpeed * kMaxSpeed;
-#pragma omp parallel for num_threads(cfg_.threads) schedule(static) reduction(min : bad)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double a = half * inv_mass_[i], b = half * inv_inertia_[i];
-    p_.vx[i] += a * p_.fx[i]; p_.vy[i] += a * p_.fy[i]; p_.vz[i] += a * p_.fz[i];
-    p_.wx[i] += b * p_.tx[i]; p_.wy[i] += b * p_.ty[i]; p_.wz[i] += b * p_.tz[i];
-    const double v2 = p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i];
-    if (!(v2 < kMaxSpeed2)) bad = std::min(bad, i);
-  }
-  if (bad != std::numeric_limits<std::size_t>::max())
-    diverged(bad, "speed above " + format_number(kMaxSpeed) + " m/s (energy blow-up)");
+  if (moved || force_rebuild_) rebuild();
+  dispatch_forces<true>();  // forces, walls, cone and the second half kick (one region)
 }
 
 void System::diverged(std::size_t i, const std::string& what) const {

@@ -38,6 +38,10 @@ struct SystemConfig {
   double skin = 0.0;
   double density = 0.0;                 // grain density (moments of inertia)
   double max_overlap = 0.25;            // divergence bound (fraction of the smaller radius)
+  // Floor: the whole plane z = 0 when floor_radius = 0, else a disk of that radius centred at
+  // (floor_cx, floor_cy) (the sand pile of Fig. 3); grains beyond the rim do not touch it (the
+  // rim edge itself is not modelled as a contact).
+  double floor_radius = 0.0, floor_cx = 0.0, floor_cy = 0.0;
   int threads = 1;
 };
 
@@ -66,6 +70,10 @@ class System {
   /// Forces for the current state (done by the constructor; needed after edits).
   void compute_forces();
 
+  /// Appends grains (at the given positions and velocities); their forces start as gravity
+  /// alone and the neighbour list is rebuilt at the next step (e.g. pouring a pile).
+  void add_particles(const Particles& more);
+
   /// Removes particles for which `remove(i)` is true (e.g. trim above the layer height).
   template <class Pred>
   std::size_t remove_if(Pred remove);
@@ -93,9 +101,13 @@ class System {
 
  private:
   template <RollingModel R, bool Twist, bool Bond>
-  void pair_forces();
-  template <RollingModel R, bool Twist>
-  void wall_forces();
+  void pair_rows(std::size_t thread, std::size_t& bad);
+  template <RollingModel R, bool Twist, bool Kick>
+  void wall_rows(std::size_t thread, std::size_t& bad, std::size_t& bad_speed);
+  template <RollingModel R, bool Twist, bool Bond, bool Kick>
+  void force_pass();
+  template <bool Kick>
+  void dispatch_forces();
   void rebuild();
   [[nodiscard]] bool needs_rebuild() const;
   [[nodiscard]] double cutoff(double ri, double rj) const;
@@ -117,9 +129,14 @@ class System {
   std::vector<double> hist_;
   // Wall histories: one record per particle for the floor and for the cone.
   std::vector<double> floor_hist_, cone_hist_;
-  // Per-thread force/torque buffers (6 per particle) for threads 1..T-1; thread 0 writes p_.f*.
+  // Every thread's pair pass writes thread_buf_[t] (zeroed again by the wall pass that sums it).
   std::vector<std::vector<double>> thread_buf_;
-  std::vector<Vec3> thread_cone_force_, thread_cone_torque_;
+  // Per-thread results of a force pass, one cache line each (no false sharing).
+  struct alignas(64) ThreadSlot {
+    Vec3 cone_force, cone_torque;
+    std::size_t bad_pair = 0, bad_wall = 0, bad_speed = 0;
+  };
+  std::vector<ThreadSlot> slots_;
   bool force_rebuild_ = true;
 };
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
+#include <limits>
 #include <numeric>
 
 #include "core/atomic_file.hpp"
@@ -19,7 +20,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kProgressEvery = 1.0;          // [s] wall time between progress reports
 constexpr double kInsertionMargin = 1.08;       // extra grains inserted, removed by the trim
-constexpr int kInsertionAttempts = 100000;        // tries per grain (as LIGGGHTS insert/pack)
 constexpr double kRestCheckEvery = 2.0e-3;      // [s] simulated time between rest checks
 constexpr char kCheckpointMagic[] = "GRANPEN-DEM-CHECKPOINT";
 
@@ -150,54 +150,41 @@ Particles random_insertion(const DemCase& c, std::size_t count, double height, s
   Rng rng{seed};
   for (std::size_t i = radii.size(); i > 1; --i)  // Fisher-Yates
     std::swap(radii[i - 1], radii[static_cast<std::size_t>(rng.next() % i)]);
+  // Random sequential addition with rejection (the first version) needs ~1e4-1e5 tries per
+  // grain near 0.3 solid fraction, close to its jamming limit (~0.38). Instead: a cubic grid
+  // of sites of edge >= the largest diameter, `count` sites drawn at random without
+  // replacement, each grain placed uniformly at random inside its site. Grains never overlap
+  // (each stays inside its own site; the grid tiles the periodic box exactly), the cost is
+  // O(N), and the order is erased by the fall under gravity.
   const double lx = c.box.width_x, ly = c.box.width_y;
-  const double cell = ps.max_diameter();
-  const auto nx = std::max<std::size_t>(1, static_cast<std::size_t>(lx / cell));
-  const auto ny = std::max<std::size_t>(1, static_cast<std::size_t>(ly / cell));
-  const auto nz = std::max<std::size_t>(1, static_cast<std::size_t>(height / cell));
-  std::vector<std::vector<std::uint32_t>> grid(nx * ny * nz);
+  const double dmax = ps.max_diameter();
+  const auto nx = static_cast<std::size_t>(std::floor(lx / dmax));
+  const auto ny = static_cast<std::size_t>(std::floor(ly / dmax));
+  const auto nz = static_cast<std::size_t>(std::floor(height / dmax));
+  const std::size_t sites = nx * ny * nz;
+  if (sites < radii.size())
+    throw InputError("random insertion: " + std::to_string(radii.size()) + " grains do not fit below " +
+                     format_number(height * 1e3) + " mm (" + std::to_string(sites) +
+                     " sites of the largest diameter " + format_number(dmax * 1e3) +
+                     " mm); raise box.height or lower pack.insert_fraction");
+  const double ax = lx / static_cast<double>(nx), ay = ly / static_cast<double>(ny);
+  const double az = height / static_cast<double>(nz);
+  std::vector<std::uint32_t> site(sites);
+  std::iota(site.begin(), site.end(), 0U);
+  for (std::size_t k = 0; k < radii.size(); ++k)  // partial Fisher-Yates: k-th drawn site
+    std::swap(site[k], site[k + static_cast<std::size_t>(rng.next() % (sites - k))]);
+  // lowest sites first (ids increase upwards, as with a pour)
+  std::sort(site.begin(), site.begin() + static_cast<std::ptrdiff_t>(radii.size()));
   Particles p;
-  auto cell_index = [&](double x, double y, double z, std::ptrdiff_t& ix, std::ptrdiff_t& iy, std::ptrdiff_t& iz) {
-    ix = std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(x / lx * static_cast<double>(nx)), static_cast<std::ptrdiff_t>(nx) - 1);
-    iy = std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(y / ly * static_cast<double>(ny)), static_cast<std::ptrdiff_t>(ny) - 1);
-    iz = std::clamp<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(z / height * static_cast<double>(nz)), 0, static_cast<std::ptrdiff_t>(nz) - 1);
-  };
-  for (double r : radii) {
-    bool placed = false;
-    for (int attempt = 0; attempt < kInsertionAttempts && !placed; ++attempt) {
-      const double x = rng.uniform() * lx, y = rng.uniform() * ly;
-      const double z = r + rng.uniform() * (height - 2.0 * r);
-      std::ptrdiff_t ix, iy, iz;
-      cell_index(x, y, z, ix, iy, iz);
-      bool overlap = false;
-      for (std::ptrdiff_t dz = -1; dz <= 1 && !overlap; ++dz) {
-        const std::ptrdiff_t jz = iz + dz;
-        if (jz < 0 || jz >= static_cast<std::ptrdiff_t>(nz)) continue;
-        for (std::ptrdiff_t dy = -1; dy <= 1 && !overlap; ++dy)
-          for (std::ptrdiff_t dx = -1; dx <= 1 && !overlap; ++dx) {
-            const auto jx = static_cast<std::size_t>((ix + dx + static_cast<std::ptrdiff_t>(nx)) % static_cast<std::ptrdiff_t>(nx));
-            const auto jy = static_cast<std::size_t>((iy + dy + static_cast<std::ptrdiff_t>(ny)) % static_cast<std::ptrdiff_t>(ny));
-            for (std::uint32_t j : grid[(static_cast<std::size_t>(jz) * ny + jy) * nx + jx]) {
-              double ddx = x - p.x[j], ddy = y - p.y[j];
-              ddx -= lx * std::round(ddx / lx);
-              ddy -= ly * std::round(ddy / ly);
-              const double ddz = z - p.z[j], rs = r + p.radius[j];
-              if (ddx * ddx + ddy * ddy + ddz * ddz < rs * rs) { overlap = true; break; }
-            }
-          }
-      }
-      if (overlap) continue;
-      placed = true;
-      grid[(static_cast<std::size_t>(iz) * ny + static_cast<std::size_t>(iy)) * nx + static_cast<std::size_t>(ix)]
-          .push_back(static_cast<std::uint32_t>(p.size()));
-      p.add(static_cast<std::int64_t>(p.size()) + 1, r,
-            ps.density * 4.0 / 3.0 * std::numbers::pi * r * r * r, {x, y, z});
-    }
-    if (!placed)
-      throw InputError("random insertion: no room for grain " + std::to_string(p.size() + 1) + " of " +
-                       std::to_string(radii.size()) + " below " + format_number(height * 1e3) +
-                       " mm after " + std::to_string(kInsertionAttempts) +
-                       " attempts; raise box.height or lower pack.insert_fraction");
+  for (std::size_t k = 0; k < radii.size(); ++k) {
+    const double r = radii[k];
+    const std::size_t s = site[k];
+    const std::size_t ix = s % nx, iy = (s / nx) % ny, iz = s / (nx * ny);
+    const double x = (static_cast<double>(ix) + 0.5) * ax + (rng.uniform() - 0.5) * (ax - 2.0 * r);
+    const double y = (static_cast<double>(iy) + 0.5) * ay + (rng.uniform() - 0.5) * (ay - 2.0 * r);
+    const double z = (static_cast<double>(iz) + 0.5) * az + (rng.uniform() - 0.5) * (az - 2.0 * r);
+    p.add(static_cast<std::int64_t>(k) + 1, r, ps.density * 4.0 / 3.0 * std::numbers::pi * r * r * r,
+          {x, y, z});
   }
   return p;
 }
@@ -247,6 +234,185 @@ PackResult pack(const DemCase& c, const RunControl& ctl) {
                  {"wall_s", res.wall_seconds},
                  {"warnings", c.warnings},
                  {"layer_file", res.layer_file.string()}};
+  write_file_atomic(ctl.out_dir / "summary.json", res.summary.dump(2) + "\n");
+  return res;
+}
+
+ReposeResult repose(const DemCase& c, const RunControl& ctl) {
+  const auto t0 = Clock::now();
+  ReposeResult res;
+  const auto& ps = c.particles;
+  const auto& rp = c.repose;
+  const double dmax = ps.max_diameter();
+  const double disk_r = rp.disk_radius;
+  const double width = 2.0 * disk_r + 8.0 * dmax;  // grains on the disk never meet their images
+  const double cx = 0.5 * width, cy = 0.5 * width;
+  const double pour_r = std::min(rp.pour_radius, disk_r);
+  const double z_top = rp.pour_height, z_lo = 0.5 * rp.pour_height;
+  if (pour_r < dmax)
+    throw InputError("repose.pour_radius " + format_number(pour_r * 1e3) +
+                     " mm is smaller than the largest diameter " + format_number(dmax * 1e3) + " mm");
+  if (z_top - z_lo < dmax)
+    throw InputError("repose.pour_height " + format_number(z_top * 1e3) + " mm leaves no room for a pouring column");
+
+  // Sites of the pouring column: a grid of edge d_max inside the cylinder, z in [z_lo, z_top].
+  std::vector<Vec3> sites;
+  const auto nxy = static_cast<std::ptrdiff_t>(std::floor(pour_r / dmax));
+  const auto nzs = static_cast<std::size_t>(std::floor((z_top - z_lo) / dmax));
+  for (std::size_t iz = 0; iz < nzs; ++iz)
+    for (std::ptrdiff_t iy = -nxy; iy < nxy; ++iy)
+      for (std::ptrdiff_t ix = -nxy; ix < nxy; ++ix) {
+        const double sx = (static_cast<double>(ix) + 0.5) * dmax, sy = (static_cast<double>(iy) + 0.5) * dmax;
+        if (std::hypot(sx, sy) + 0.5 * dmax > pour_r) continue;
+        sites.push_back({cx + sx, cy + sy, z_lo + (static_cast<double>(iz) + 0.5) * dmax});
+      }
+  if (sites.empty()) throw InputError("repose: the pouring column holds no grain; raise repose.pour_radius");
+  // Sizes in the case's number ratio, shuffled (deterministic for the seed).
+  const auto count = static_cast<std::size_t>(rp.particles);
+  std::vector<double> radii;
+  {
+    const double wsum = std::accumulate(ps.mix_ratio.begin(), ps.mix_ratio.end(), 0.0);
+    double acc = 0.0;
+    for (std::size_t k = 0; k < ps.diameters.size(); ++k) {
+      acc += ps.mix_ratio[k] / wsum;
+      const auto upto = k + 1 == ps.diameters.size()
+                            ? count
+                            : static_cast<std::size_t>(std::llround(acc * static_cast<double>(count)));
+      while (radii.size() < upto) radii.push_back(0.5 * ps.diameters[k]);
+    }
+  }
+  Rng rng{c.pack.seed};
+  for (std::size_t i = radii.size(); i > 1; --i)
+    std::swap(radii[i - 1], radii[static_cast<std::size_t>(rng.next() % i)]);
+  // Half of the column's sites per batch, drawn at random: a loose, random pour.
+  const std::size_t batch = std::max<std::size_t>(1, sites.size() / 2);
+
+  SystemConfig cfg = system_config(c, ctl.threads);
+  cfg.width_x = cfg.width_y = width;
+  cfg.floor_radius = disk_r;
+  cfg.floor_cx = cx;
+  cfg.floor_cy = cy;
+  const ContactModel model = material_model(c);
+  System sys(cfg, model, Particles{});
+  const double dt = c.run.timestep;
+  const auto check = std::max<std::int64_t>(1, std::llround(kRestCheckEvery / dt));
+  const auto max_steps_after = std::llround(c.pack.max_time / dt);
+  std::size_t next = 0;
+  std::int64_t since_last_batch = 0;
+  Reporter rep(ctl, "repose: pour", static_cast<std::int64_t>(count), 0);
+  auto pour_batch = [&]() {
+    std::vector<std::size_t> pick(sites.size());
+    std::iota(pick.begin(), pick.end(), std::size_t{0});
+    const std::size_t k = std::min(batch, count - next);
+    for (std::size_t q = 0; q < k; ++q)
+      std::swap(pick[q], pick[q + static_cast<std::size_t>(rng.next() % (pick.size() - q))]);
+    Particles more;
+    for (std::size_t q = 0; q < k; ++q, ++next) {
+      const double r = radii[next];
+      const Vec3& s0 = sites[pick[q]];
+      const double jitter = dmax - 2.0 * r;
+      more.add(static_cast<std::int64_t>(next) + 1, r,
+               ps.density * 4.0 / 3.0 * std::numbers::pi * r * r * r,
+               {s0.x + (rng.uniform() - 0.5) * jitter, s0.y + (rng.uniform() - 0.5) * jitter,
+                s0.z + (rng.uniform() - 0.5) * jitter});
+    }
+    sys.add_particles(more);
+    res.poured = next;
+    since_last_batch = 0;
+  };
+  pour_batch();
+  while (true) {
+    if (ctl.stop_requested && ctl.stop_requested())
+      throw ComputeError("repose: interrupted (no checkpoint for the sand-pile run)");
+    sys.step();
+    ++since_last_batch;
+    rep.tick(static_cast<std::int64_t>(next), sys.particles().size());
+    if (sys.steps() % check != 0) continue;
+    const double fall_z = -2.0 * dmax;
+    sys.remove_if([&sys, fall_z](std::size_t i) { return sys.particles().z[i] < fall_z; });
+    const auto& p = sys.particles();
+    if (next < count) {
+      double zmax = -std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < p.size(); ++i) zmax = std::max(zmax, p.z[i] + p.radius[i]);
+      if (zmax < z_lo) pour_batch();
+      else if (since_last_batch > max_steps_after)
+        throw ComputeError("repose: the pile reached the pouring column (top " + format_number(zmax * 1e3) +
+                           " mm above " + format_number(z_lo * 1e3) +
+                           " mm); raise repose.pour_height or lower repose.particles");
+      continue;
+    }
+    if (p.size() > 0 && sys.rms_speed() < c.pack.rest_velocity) break;
+    if (since_last_batch > max_steps_after)
+      throw ComputeError("repose: the pile is not at rest " + format_number(c.pack.max_time) +
+                         " s after the last batch (rms speed " + format_number(sys.rms_speed() * 1e3) +
+                         " mm/s > pack.rest_velocity " + format_number(c.pack.rest_velocity * 1e3) +
+                         " mm/s); raise pack.max_time or pack.rest_velocity");
+  }
+  rep.tick(static_cast<std::int64_t>(next), sys.particles().size(), true);
+
+  // Surface profile: highest grain top in radial bins of width d_max over the disk.
+  const auto& p = sys.particles();
+  const auto nbins = std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(disk_r / dmax)));
+  const double bw = disk_r / static_cast<double>(nbins);
+  std::vector<double> top(nbins, -1.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double rho = std::hypot(p.x[i] - cx, p.y[i] - cy);
+    if (p.z[i] < 0.0 || rho >= disk_r) continue;
+    ++res.on_disk;
+    const auto b = std::min(nbins - 1, static_cast<std::size_t>(rho / bw));
+    top[b] = std::max(top[b], p.z[i] + p.radius[i]);
+  }
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  std::size_t nfit = 0;
+  for (std::size_t b = 0; b < nbins; ++b) {
+    if (top[b] < 0.0) continue;
+    const double rc = (static_cast<double>(b) + 0.5) * bw;
+    res.profile.emplace_back(rc, top[b]);
+    if (rc < 0.25 * disk_r || rc > 0.75 * disk_r) continue;  // away from the apex and the rim
+    sx += rc; sy += top[b]; sxx += rc * rc; sxy += rc * top[b];
+    ++nfit;
+  }
+  res.pile_height = top[0] > 0.0 ? top[0] : 0.0;
+  res.angle_height = std::atan(res.pile_height / disk_r);
+  if (nfit >= 2) {
+    const double nf = static_cast<double>(nfit);
+    const double slope = (nf * sxy - sx * sy) / (nf * sxx - sx * sx);
+    res.angle_fit = std::atan(-slope);
+  } else {
+    res.angle_fit = std::numeric_limits<double>::quiet_NaN();
+  }
+  res.simulated_time = sys.time();
+  res.steps = sys.steps();
+  res.wall_seconds = seconds_since(t0);
+
+  write_vtp(ctl.out_dir / "pile.vtp", p);
+  Table t;
+  t.names = {"rho_m", "top_m"};
+  t.columns.assign(2, {});
+  for (const auto& [rc, z] : res.profile) {
+    t.columns[0].push_back(rc);
+    t.columns[1].push_back(z);
+  }
+  write_csv(ctl.out_dir / "profile.csv", t);
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  res.summary = {{"version", kVersion},
+                 {"citations", citations_json(model.citations())},
+                 {"command", "dem repose"},
+                 {"case", case_json(c, model)},
+                 {"threads", ctl.threads},
+                 {"disk_radius_m", disk_r},
+                 {"pour_height_m", z_top},
+                 {"pour_radius_m", pour_r},
+                 {"poured", res.poured},
+                 {"on_disk", res.on_disk},
+                 {"pile_height_m", res.pile_height},
+                 {"angle_of_repose_deg", res.angle_height * kDeg},
+                 {"angle_profile_fit_deg", std::isfinite(res.angle_fit) ? nlohmann::json(res.angle_fit * kDeg)
+                                                                        : nlohmann::json(nullptr)},
+                 {"simulated_time_s", res.simulated_time},
+                 {"steps", res.steps},
+                 {"wall_s", res.wall_seconds},
+                 {"warnings", c.warnings}};
   write_file_atomic(ctl.out_dir / "summary.json", res.summary.dump(2) + "\n");
   return res;
 }

@@ -61,6 +61,27 @@ PackResult pack(const DemCase& c, const RunControl& ctl);
 /// below `height` (exposed for tests and the scale benchmark).
 Particles random_insertion(const DemCase& c, std::size_t count, double height, std::uint64_t seed);
 
+struct ReposeResult {
+  std::size_t poured = 0;          // grains inserted
+  std::size_t on_disk = 0;         // grains resting on the disk at the end
+  double pile_height = 0.0;        // [m] top of the pile at the axis (highest grain top, rho < d_max)
+  double angle_height = 0.0;       // [rad] atan(H / R_disk): the paper's definition (Fig. 3)
+  double angle_fit = 0.0;          // [rad] -atan(slope) of a line fit to the surface profile
+  std::vector<std::pair<double, double>> profile;  // (bin centre rho [m], surface top [m])
+  double simulated_time = 0.0;
+  std::int64_t steps = 0;
+  double wall_seconds = 0.0;
+  nlohmann::json summary;
+};
+
+/// `granpen dem repose`: the sand-pile test of Fig. 3 of Iikawa & Katsuragi (2024). Grains
+/// (material parameters) are poured in batches from a column of radius repose.pour_radius
+/// (top repose.pour_height) onto a disk of radius repose.disk_radius; grains that fall off the
+/// rim are removed. When all are poured and the pile is at rest (pack.rest_velocity, within
+/// pack.max_time after the last batch), the angle of repose is atan(H / R_disk). Writes
+/// pile.vtp, profile.csv and summary.json into out_dir.
+ReposeResult repose(const DemCase& c, const RunControl& ctl);
+
 struct ForceRow {
   double depth = 0.0, fz = 0.0, fx = 0.0, fy = 0.0, time = 0.0;
 };
