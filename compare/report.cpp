@@ -107,7 +107,7 @@ class Plot {
   Plot(std::string file, std::string title, std::string xlabel, std::string ylabel, bool logx,
        bool logy)
       : file_(std::move(file)) {
-    head_ << "set encoding utf8\nset terminal svg size 640,440 dynamic enhanced font 'sans,11' background rgb 'white'\n"
+    head_ << "set encoding utf8\nset terminal svg size 640,440 enhanced font 'sans,11' background rgb 'white'\n"
           << "set output '" << file_ << "'\n"
           << "set title \"" << title << "\"\nset xlabel \"" << xlabel << "\"\nset ylabel \""
           << ylabel << "\"\nset grid\nset key outside right top\n";
@@ -213,7 +213,7 @@ Plot force_plot(const StudyResult& r, const std::string& mat, double C, int kind
 Plot ratio_plot_fig5(const StudyResult& r, const std::filesystem::path& dir) {
   Plot p((dir / "fig5_d_malt_d_ts.svg").string(), "D_{MALT} (open) and D_{TS} (filled) vs Θ",
          "Θ [deg]", "D", true, false);
-  p.set("set xrange [10:90]\nset xtics (15, 30, 45, 60, 75)");
+  p.set("set xrange [10:90]\nset format x '%g'\nset xtics (15, 30, 45, 60, 75)");
   std::size_t i = 0;
   for (const auto& mat : materials(r)) {
     std::vector<double> th, a, as, b, bs;
