@@ -1,15 +1,35 @@
-// `granpen run`: the main job on the embedded default case.
-// Today that is the WG-MALT curve of the paper's ANGULAR material for the Theta = 30 deg,
-// R = 28.6 mm cone at C = 2.1 kPa (the wettest ANGULAR case of the study), printed as a table and
-// written as CSV and JSON into the output folder. The comparison harness extends it.
+// `granpen run`: the main job on the embedded default case, top to bottom:
+//  1. the WG-MALT curve of the paper's ANGULAR material for the Theta = 30 deg, R = 28.6 mm cone
+//     at C = 2.1 kPa (the wettest ANGULAR case of the study), printed and written as CSV/JSON;
+//  2. the slip-line field of that cone at full burial (VTU for ParaView) and its K_phi, K_c;
+//  3. a short DEM run of a scaled ANGULAR Theta = 30 deg cone (about 2 700 grains, dry and
+//     C = 2.1 kPa; one packed layer for both), with progress on the terminal;
+//  4. the comparison report (report.html, summary.md, CSV/JSON) of step 3 beside the models.
+// --model-only stops after step 1. The embedded DEM case and study are written into the output
+// folder (inputs/) so the run can be repeated or changed with `granpen compare`.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
+#include <omp.h>
+
 #include "app/command.hpp"
 #include "app/model_job.hpp"
+#include "compare/harness.hpp"
+#include "compare/report.hpp"
+#include "compare/study.hpp"
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/units.hpp"
+#include "mesh/vtk_writer.hpp"
+#include "solver/slipline.hpp"
+#include "solver/slipline_field.hpp"
 
 namespace granpen::app {
 namespace {
@@ -19,14 +39,88 @@ constexpr double kDefaultRadius = 28.6e-3;             // [m], JGS-1431 portable
 constexpr double kDefaultCohesion = 2.1e3;             // [Pa], largest ANGULAR C of the study
 constexpr std::size_t kDefaultPoints = 100;
 constexpr std::size_t kPrintedRows = 10;
+constexpr std::size_t kFieldRefinement = 60;           // alpha-lines of the slip-line field
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_run_signal(int) { g_stop.store(true); }
+
+// The scaled DEM case of step 3: ANGULAR (Table 1), grains x 1.2 (2.04 / 2.4 / 2.76 mm), a
+// 40 x 40 mm periodic box trimmed at 20 mm (about 2 700 grains), a Theta = 30 deg, R = 8 mm cone
+// (R / d = 3.3) at 100 mm/s (below sqrt(4 r* g) = 217 mm/s) to full burial, 13.9 mm.
+constexpr const char* kDefaultDemCase = R"(# granpen run: embedded scaled ANGULAR case (see app/cmd_run.cpp)
+name = "run_default"
+material = "angular"
+
+[particles]
+diameter_scale = 1.2
+
+[box]
+width_x = "40 mm"
+layer_height = "20 mm"
+height = "70 mm"
+
+[pack]
+seed = 5
+rest_velocity = "5 mm/s"
+min_relax_time = "0.01 s"
+
+[cone]
+half_angle = "30 deg"
+radius = "8 mm"
+speed = "100 mm/s"
+gap = "3 mm"
+relax_time = "0.01 s"
+
+[run]
+rayleigh_fraction = 0.3
+force_interval = "0.1 mm"
+checkpoint_interval = "0 s"
+)";
+
+constexpr const char* kDefaultStudy = R"(# granpen run: embedded default study (see app/cmd_run.cpp)
+[study]
+name = "run_default"
+title = "granpen run: scaled ANGULAR Theta = 30 deg cone, dry and C = 2.1 kPa"
+slipline_n = 60
+
+[cases.angular_t30]
+material = "angular"
+half_angle = "30 deg"
+radius = "8 mm"
+cohesion = ["0 Pa", "2.1 kPa"]
+dem_case = "default_dem.toml"
+)";
 
 struct RunOptions {
   std::string out_dir = "granpen-run";
+  bool model_only = false;
+  int threads = 0;
 };
 
+void slipline_step(const ModelJob& job, const std::filesystem::path& out) {
+  slipline::Problem p;
+  p.geometry = slipline::Geometry::kCone;
+  p.half_angle = job.cone.half_angle;
+  p.phi = job.layer.friction_angle;
+  p.cohesion = job.layer.cohesion;
+  p.unit_weight = job.layer.density * job.layer.packing_fraction * job.layer.gravity;
+  p.radius = job.cone.radius;
+  p.n = kFieldRefinement;
+  slipline::validate(p);
+  const slipline::Solution sol = slipline::solve(p);
+  const auto vtu = out / "slipline_field.vtu";
+  write_file_atomic(vtu, mesh::to_vtu(slipline::triangulate(sol).mesh(), slipline::node_fields(sol)));
+  std::cout << "  cone at full burial (R_p = R), C' = " << p.cohesion << " Pa: force " << sol.force
+            << " N, plastic zone to r = " << (sol.extent + p.radius) * 1e3 << " mm on the surface"
+            << (sol.fold.folded ? " (net folded: " + sol.fold.describe() + ")" : std::string()) << "\n"
+            << "  field: " << vtu.string() << "\n";
+}
+
 int run(const RunOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::filesystem::path out(o.out_dir);
   std::error_code ec;
-  std::filesystem::create_directories(o.out_dir, ec);
+  std::filesystem::create_directories(out / "inputs", ec);
   if (ec) throw FileError("cannot create output folder '" + o.out_dir + "': " + ec.message());
   ModelJob job;
   job.material = load_material("angular");
@@ -39,17 +133,68 @@ int run(const RunOptions& o) {
   job.depth_max = wgmalt::burial_depth(job.cone);
   job.points = kDefaultPoints;
   job.printed_rows = kPrintedRows;
-  job.csv_path = std::filesystem::path(o.out_dir) / "wg_malt_curve.csv";
-  job.json_path = std::filesystem::path(o.out_dir) / "wg_malt_summary.json";
+  job.csv_path = out / "wg_malt_curve.csv";
+  job.json_path = out / "wg_malt_summary.json";
   std::cout << "granpen run: default case (ANGULAR, Theta = 30 deg, R = 28.6 mm, C = 2.1 kPa)\n";
+  std::cout << "[1/4] closed form (WG-MALT, Eq. 11)\n";
   run_model_job(job, std::cout);
+  if (o.model_only) return kExitOk;
+
+  std::cout << "[2/4] slip-line field\n";
+  try {
+    slipline_step(job, out);
+  } catch (const ComputeError& e) {
+    std::cout << "  no slip-line field: " << e.what() << "\n";
+  }
+
+  std::cout << "[3/4] DEM reference: scaled ANGULAR cone (Theta = 30 deg, R = 8 mm, grains x 1.2), "
+               "dry and C = 2.1 kPa\n";
+  write_file_atomic(out / "inputs" / "default_dem.toml", kDefaultDemCase);
+  write_file_atomic(out / "inputs" / "default_study.toml", kDefaultStudy);
+  const compare::Study study = compare::load_study(out / "inputs" / "default_study.toml");
+  compare::HarnessControl ctl;
+  ctl.out_dir = out;
+  ctl.threads = o.threads > 0 ? o.threads : omp_get_max_threads();
+  ctl.stop_requested = [] { return g_stop.load(); };
+  std::signal(SIGINT, on_run_signal);
+  std::signal(SIGTERM, on_run_signal);
+  ctl.message = [](const std::string& line) { std::cout << line << std::endl; };
+  const bool tty = isatty(fileno(stdout));
+  ctl.dem_progress = [tty, last = -1](const std::string& phase, double done) mutable {
+    const int pct = static_cast<int>(100.0 * done);
+    if (tty) {
+      std::printf("\r    %s: %3d %%   ", phase.c_str(), pct);
+    } else if (pct / 25 != last / 25) {
+      std::printf("    %s: %d %%\n", phase.c_str(), pct);
+    } else {
+      return;
+    }
+    last = pct;
+    std::fflush(stdout);
+  };
+  const compare::StudyResult result = compare::run_study(study, ctl);
+  if (tty) std::cout << "\n";
+
+  std::cout << "[4/4] report\n";
+  const compare::ReportFiles files = compare::write_reports(result, out / "report");
+  const auto& c = result.cases.front();
+  if (c.d_ts) std::cout << "  D_TS = " << c.d_ts->mean << " +- " << c.d_ts->sd << "\n";
+  if (c.runs.size() > 1 && c.runs[1].d_lb)
+    std::cout << "  D_LB = " << c.runs[1].d_lb->mean << " +- " << c.runs[1].d_lb->sd << "\n";
+  std::cout << "  report: " << files.html.string() << "\n  summary: " << files.markdown.string()
+            << "\n  total " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+            << " s\n";
   return kExitOk;
 }
 
 const Registration reg{"run", 0, [](CLI::App& parent) -> Runner {
-  auto* sub = parent.add_subcommand("run", "run the main job on the embedded default case");
+  auto* sub = parent.add_subcommand(
+      "run", "the main job on the embedded default case: closed form, slip-line field, a short "
+             "DEM run and the comparison report");
   auto o = std::make_shared<RunOptions>();
   sub->add_option("--out-dir", o->out_dir, "output folder (default granpen-run)");
+  sub->add_flag("--model-only", o->model_only, "only the closed-form curve (step 1)");
+  sub->add_option("--threads", o->threads, "OpenMP threads of the DEM run (default: all)");
   return [o] { return run(*o); };
 }};
 
