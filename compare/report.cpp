@@ -77,6 +77,14 @@ std::string shell_quote(const std::string& s) {
   return o + "'";
 }
 
+// Wall time of all DEM runs of the study, reused ones included (their stamps keep the cost).
+double dem_seconds(const StudyResult& r) {
+  double s = 0.0;
+  for (const auto& c : r.cases)
+    for (const auto& run : c.runs) s += run.wall_seconds;
+  return s;
+}
+
 std::vector<std::string> materials(const StudyResult& r) {
   std::vector<std::string> m;
   for (const auto& c : r.cases)
@@ -370,7 +378,7 @@ nlohmann::json study_json(const StudyResult& r) {
   j["study"] = {{"name", r.study.name}, {"title", r.study.title}, {"source", r.study.source.string()},
                 {"window_fraction", r.study.window_fraction}, {"slipline_n", r.study.slipline_n},
                 {"input", r.study.source_text}};
-  j["cost"] = {{"wall_seconds", r.wall_seconds}, {"dem_runs", r.dem_runs}, {"dem_reused", r.dem_reused},
+  j["cost"] = {{"wall_seconds", r.wall_seconds}, {"dem_seconds_all_runs", dem_seconds(r)}, {"dem_runs", r.dem_runs}, {"dem_reused", r.dem_reused},
                {"layers_packed", r.layers_packed}, {"layers_reused", r.layers_reused}};
   j["cases"] = nlohmann::json::array();
   for (const auto& c : r.cases) {
@@ -408,7 +416,8 @@ std::string markdown_summary(const StudyResult& r) {
     << "granpen " << kVersion << ", study file `" << r.study.source.string() << "`. Ratios are mean ± "
     << "standard deviation over the last " << num(100 * r.study.window_fraction) << " % of the "
     << "penetrated rows of each series; exponents n of F ~ z^n are least-squares fits of ln F on ln z "
-    << "over the same rows (± standard error). Wall time " << num(r.wall_seconds, 3) << " s; DEM runs "
+    << "over the same rows (± standard error). Wall time of this invocation " << num(r.wall_seconds, 3)
+    << " s; DEM cost of all runs (reused included) " << num(dem_seconds(r), 4) << " s; DEM runs "
     << r.dem_runs << " (reused " << r.dem_reused << "), layers packed " << r.layers_packed
     << " (reused " << r.layers_reused << ").\n\n## Coefficients\n\n"
     << coefficient_rows_md(r)
@@ -526,7 +535,8 @@ ReportFiles write_reports(const StudyResult& r, const std::filesystem::path& out
     << "</style></head><body>\n<h1>granpen study: " << html_escape(r.study.name) << "</h1>\n";
   if (!r.study.title.empty()) h << "<p><b>" << html_escape(r.study.title) << "</b></p>\n";
   h << "<p>granpen " << kVersion << " &middot; " << r.cases.size() << " cases &middot; wall time "
-    << num(r.wall_seconds, 3) << " s &middot; DEM runs " << r.dem_runs << " (reused " << r.dem_reused
+    << num(r.wall_seconds, 3) << " s &middot; DEM cost of all runs " << num(dem_seconds(r), 4)
+    << " s &middot; DEM runs " << r.dem_runs << " (reused " << r.dem_reused
     << ") &middot; ratios over the last " << num(100 * r.study.window_fraction) << " % of each series.</p>\n"
     << "<h2>Coefficients</h2>\n" << md_table_to_html(coefficient_rows_md(r)) << "<h2>Figures</h2>\n";
   if (!opt.plots) h << "<p>Plots were switched off for this report.</p>\n";
