@@ -98,7 +98,7 @@ void System::set_model(const ContactModel& model) {
   force_rebuild_ = true;  // the cutoff may change (bond reach)
 }
 
-void System::add_particles(const Particles& more) {
+void System::add_particles(const Particles& more, bool fixed) {
   const std::size_t n0 = p_.size(), k = more.size();
   if (k == 0) return;
   auto append = [](auto& dst, const auto& src) { dst.insert(dst.end(), src.begin(), src.end()); };
@@ -117,6 +117,10 @@ void System::add_particles(const Particles& more) {
     inv_inertia_[i] = 1.0 / (kInertiaFactor * p_.mass[i] * p_.radius[i] * p_.radius[i]);
     p_.x[i] -= cfg_.width_x * std::floor(p_.x[i] / cfg_.width_x);
     p_.y[i] -= cfg_.width_y * std::floor(p_.y[i] / cfg_.width_y);
+    if (fixed) {
+      inv_mass_[i] = inv_inertia_[i] = 0.0;
+      p_.vx[i] = p_.vy[i] = p_.vz[i] = p_.wx[i] = p_.wy[i] = p_.wz[i] = 0.0;
+    }
   }
   x0_.resize(n); y0_.resize(n); z0_.resize(n);
   for (std::size_t i = n0; i < n; ++i) { x0_[i] = p_.x[i]; y0_[i] = p_.y[i]; z0_[i] = p_.z[i]; }
@@ -317,7 +321,6 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
   const double* __restrict wx = p_.wx.data(); const double* __restrict wy = p_.wy.data();
   const double* __restrict wz = p_.wz.data();
   const double* __restrict rad = p_.radius.data(); const double* __restrict mass = p_.mass.data();
-  const double* __restrict inv_i = inv_inertia_.data();
   const std::uint32_t* __restrict start = nbr_start_.data();
   const std::uint32_t* __restrict nj = nbr_j_.data();
   double* __restrict hist = hist_.data();
@@ -330,6 +333,7 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
       const Vec3 vi{vx[i], vy[i], vz[i]};
       const Vec3 wi{wx[i], wy[i], wz[i]};
       const double ri = rad[i], mi = mass[i];
+      [[maybe_unused]] const double ii = (kInertiaFactor + 1.0) * mi * ri * ri;  // epsd3: I + m r^2
       Vec3 fi, ti;
       for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
         const std::uint32_t j = nj[k];
@@ -339,7 +343,8 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
         const double rj = rad[j];
         const double rsum = ri + rj;
         if (rsq >= rsum * rsum) {
-          // Out of contact: springs relax; only a bridge may still pull (Eq. 6).
+          // Out of contact: springs relax; only a bridge may still pull (Eq. 6). (Testing
+          // before storing costs more instructions than the stores: measured with callgrind.)
           for (int s = 0; s < m.wall_stride; ++s) h[s] = 0.0;
           if constexpr (Bond) {
             if (h[m.off_bond] != 0.0) {
@@ -392,8 +397,7 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
             if constexpr (R == RollingModel::kJiang) {
               mr = jiang_rolling_torque(th, wr, nrm, m.chi, r_eff, c.kn, c.gn, fn, dt, lim);
             } else {
-              const double ii = 1.0 / inv_i[i] + mi * ri * ri;
-              const double ij = 1.0 / inv_i[j] + mj * rj * rj;
+              const double ij = (kInertiaFactor + 1.0) * mj * rj * rj;
               mr = epsd3_rolling_torque(th, wr, nrm, m.epsd3, r_eff, c.kn, ii * ij / (ii + ij), fn,
                                         dt, lim);
             }
@@ -471,7 +475,7 @@ void System::wall_rows(std::size_t t, std::size_t& bad, std::size_t& bad_speed) 
       if constexpr (R == RollingModel::kJiang) {
         mr = jiang_rolling_torque(th, wr, nrm, m.chi, ri, c.kn, c.gn, fn, dt, lim);
       } else {
-        const double ii = 1.0 / inv_inertia_[i] + mi * ri * ri;
+        const double ii = (kInertiaFactor + 1.0) * mi * ri * ri;
         mr = epsd3_rolling_torque(th, wr, nrm, m.epsd3, ri, c.kn, ii, fn, dt, lim);
       }
       hr[0] = th.x; hr[1] = th.y; hr[2] = th.z;
@@ -502,16 +506,25 @@ void System::wall_rows(std::size_t t, std::size_t& bad, std::size_t& bad_speed) 
       // floor z = 0
       double* hf = &floor_hist_[i * ws];
       const double zf = p_.z[i];
-      bool on_floor = zf < ri;
-      if (disk && on_floor) {
+      // Plane z = 0, or the solid disk rho <= R, z <= 0: exact sphere distance to its top
+      // face (rho <= R), its rim edge (rho > R, z > 0) or its side (z <= 0).
+      Vec3 nf{0.0, 0.0, 1.0};
+      double df = zf;
+      if (disk && zf < ri) {
         const double ex = p_.x[i] - cfg_.floor_cx, ey = p_.y[i] - cfg_.floor_cy;
-        on_floor = ex * ex + ey * ey <= disk_r2;
+        const double rho2 = ex * ex + ey * ey;
+        if (rho2 > disk_r2) {
+          const double rho = std::sqrt(rho2), out = rho - cfg_.floor_radius;
+          const double ez = zf > 0.0 ? zf : 0.0;
+          df = std::sqrt(out * out + ez * ez);
+          nf = Vec3{ex / rho * out / df, ey / rho * out / df, ez / df};
+        }
       }
-      if (on_floor) {
-        const double delta = ri - zf;
+      if (df < ri) {
+        const double delta = ri - df;
         if (delta > max_ov * ri) bad = std::min(bad, i);
         Vec3 fw, tw;
-        wall_contact(i, hf, Vec3{0.0, 0.0, 1.0}, delta, zf, Vec3{}, m.mu_floor, fw, tw);
+        wall_contact(i, hf, nf, delta, df, Vec3{}, m.mu_floor, fw, tw);
         f += fw;
         tq += tw;
       } else if (hf[0] != 0.0 || hf[1] != 0.0 || hf[2] != 0.0) {
@@ -698,6 +711,7 @@ double System::kinetic_energy() const {
   for (std::size_t i = 0; i < p_.size(); ++i) {
     const double v2 = p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i];
     const double w2 = p_.wx[i] * p_.wx[i] + p_.wy[i] * p_.wy[i] + p_.wz[i] * p_.wz[i];
+    if (inv_inertia_[i] == 0.0) continue;  // fixed grain
     e += 0.5 * p_.mass[i] * v2 + 0.5 * w2 / inv_inertia_[i];
   }
   return e;

@@ -72,7 +72,9 @@ class System {
 
   /// Appends grains (at the given positions and velocities); their forces start as gravity
   /// alone and the neighbour list is rebuilt at the next step (e.g. pouring a pile).
-  void add_particles(const Particles& more);
+  /// With `fixed`, the grains are immobile (inverse mass and inertia 0: the integrator never
+  /// moves them; their mass still enters the pair's effective mass), e.g. a rough base.
+  void add_particles(const Particles& more, bool fixed = false);
 
   /// Removes particles for which `remove(i)` is true (e.g. trim above the layer height).
   template <class Pred>

@@ -294,6 +294,38 @@ ReposeResult repose(const DemCase& c, const RunControl& ctl) {
   cfg.floor_cy = cy;
   const ContactModel model = material_model(c);
   System sys(cfg, model, Particles{});
+  // Rough base: one layer of fixed grains of the case's sizes glued on the disk (a smooth disk
+  // lets single spheres roll off); the pile height is measured from the top of this layer.
+  double base_top = 0.0;
+  {
+    Particles base;
+    const auto nb = static_cast<std::ptrdiff_t>(std::ceil(disk_r / dmax));
+    for (std::ptrdiff_t iy = -nb; iy < nb; ++iy)
+      for (std::ptrdiff_t ix = -nb; ix < nb; ++ix) {
+        const double sx = (static_cast<double>(ix) + 0.5) * dmax, sy = (static_cast<double>(iy) + 0.5) * dmax;
+        if (std::hypot(sx, sy) + 0.5 * dmax > disk_r) continue;
+        const double r = 0.5 * ps.diameters[static_cast<std::size_t>(rng.next() % ps.diameters.size())];
+        const double jitter = dmax - 2.0 * r;
+        base.add(static_cast<std::int64_t>(count + 1 + base.size()), r,
+                 ps.density * 4.0 / 3.0 * std::numbers::pi * r * r * r,
+                 {cx + sx + (rng.uniform() - 0.5) * jitter, cy + sy + (rng.uniform() - 0.5) * jitter, r});
+        base_top += 2.0 * r;
+      }
+    if (base.size() > 0) base_top /= static_cast<double>(base.size());
+    sys.add_particles(base, /*fixed=*/true);
+  }
+  const auto max_id = static_cast<std::int64_t>(count);
+  auto rms_poured = [&sys, max_id]() {
+    const auto& q = sys.particles();
+    double s2 = 0.0;
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      if (q.id[i] > max_id) continue;
+      s2 += q.vx[i] * q.vx[i] + q.vy[i] * q.vy[i] + q.vz[i] * q.vz[i];
+      ++k;
+    }
+    return k > 0 ? std::sqrt(s2 / static_cast<double>(k)) : 0.0;
+  };
   const double dt = c.run.timestep;
   const auto check = std::max<std::int64_t>(1, std::llround(kRestCheckEvery / dt));
   const auto max_steps_after = std::llround(c.pack.max_time / dt);
@@ -341,10 +373,10 @@ ReposeResult repose(const DemCase& c, const RunControl& ctl) {
                            " mm); raise repose.pour_height or lower repose.particles");
       continue;
     }
-    if (p.size() > 0 && sys.rms_speed() < c.pack.rest_velocity) break;
+    if (rms_poured() < c.pack.rest_velocity) break;
     if (since_last_batch > max_steps_after)
       throw ComputeError("repose: the pile is not at rest " + format_number(c.pack.max_time) +
-                         " s after the last batch (rms speed " + format_number(sys.rms_speed() * 1e3) +
+                         " s after the last batch (rms speed " + format_number(rms_poured() * 1e3) +
                          " mm/s > pack.rest_velocity " + format_number(c.pack.rest_velocity * 1e3) +
                          " mm/s); raise pack.max_time or pack.rest_velocity");
   }
@@ -357,7 +389,7 @@ ReposeResult repose(const DemCase& c, const RunControl& ctl) {
   std::vector<double> top(nbins, -1.0);
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double rho = std::hypot(p.x[i] - cx, p.y[i] - cy);
-    if (p.z[i] < 0.0 || rho >= disk_r) continue;
+    if (p.id[i] > max_id || p.z[i] < 0.0 || rho >= disk_r) continue;
     ++res.on_disk;
     const auto b = std::min(nbins - 1, static_cast<std::size_t>(rho / bw));
     top[b] = std::max(top[b], p.z[i] + p.radius[i]);
@@ -372,7 +404,7 @@ ReposeResult repose(const DemCase& c, const RunControl& ctl) {
     sx += rc; sy += top[b]; sxx += rc * rc; sxy += rc * top[b];
     ++nfit;
   }
-  res.pile_height = top[0] > 0.0 ? top[0] : 0.0;
+  res.pile_height = top[0] > base_top ? top[0] - base_top : 0.0;
   res.angle_height = std::atan(res.pile_height / disk_r);
   if (nfit >= 2) {
     const double nf = static_cast<double>(nfit);
@@ -406,6 +438,7 @@ ReposeResult repose(const DemCase& c, const RunControl& ctl) {
                  {"poured", res.poured},
                  {"on_disk", res.on_disk},
                  {"pile_height_m", res.pile_height},
+                 {"base_layer_top_m", base_top},
                  {"angle_of_repose_deg", res.angle_height * kDeg},
                  {"angle_profile_fit_deg", std::isfinite(res.angle_fit) ? nlohmann::json(res.angle_fit * kDeg)
                                                                         : nlohmann::json(nullptr)},
