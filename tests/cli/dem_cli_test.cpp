@@ -52,10 +52,15 @@ TEST(DemCli, ImportReportsTheSharedLayer) {
   EXPECT_NE(r.output.find("free surface 45 mm"), std::string::npos) << r.output;
 }
 
-TEST(DemCli, ReposeSaysNotImplemented) {
-  const Result r = run("dem repose " + std::string(GRANPEN_SOURCE_DIR) + "/cases/dem/small.toml");
-  EXPECT_EQ(r.code, 4) << r.output;
-  EXPECT_NE(r.output.find("not implemented"), std::string::npos) << r.output;
+TEST(DemCli, ReposeRejectsAPouringColumnNarrowerThanAGrain) {
+  const std::string path = testing::TempDir() + "/dem_repose_bad.toml";
+  std::ofstream(path) << "name = \"bad\"\nmaterial = \"spherical\"\n[box]\nwidth_x = \"30 mm\"\n"
+                         "layer_height = \"14 mm\"\n[repose]\ndisk_radius = \"20 mm\"\n"
+                         "pour_radius = \"1 mm\"\nparticles = 50\n";
+  const Result r = run("dem repose " + path + " -o " + testing::TempDir() + " --quiet");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("repose.pour_radius 1 mm is smaller than the largest diameter"),
+            std::string::npos) << r.output;
 }
 
 }  // namespace
