@@ -6,12 +6,15 @@
 #   FRAC=0.1 bench/vs_liggghts.sh        # first 10 % of the stroke (throughput ratios)
 #   FRAC=1   bench/vs_liggghts.sh        # full stroke (force-depth comparison; ~25 min)
 #   SKIP_LIGGGHTS=1 ...                  # granpen only
-# Needs: build-dem/bin/granpen (or GRANPEN=path), `apt-get install -y liggghts` for the peer.
+# Needs: build-dem2/bin/granpen (or GRANPEN=path), `apt-get install -y liggghts` for the peer.
 # Prints particle-steps/s of both engines and the ratios; outputs in $WORK (default /tmp/vs_liggghts).
 set -euo pipefail
+# libgomp spins at barriers by default; on a shared, overloaded machine that stalls 2 threads
+# (docs/performance.md). Passive waiting unless told otherwise.
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 FRAC=${FRAC:-0.1}
-GRANPEN=${GRANPEN:-$ROOT/build-dem/bin/granpen}
+GRANPEN=${GRANPEN:-$ROOT/build-dem2/bin/granpen}
 WORK=${WORK:-/tmp/vs_liggghts}
 SHARED=${SHARED:-$ROOT/../shared/bench/liggghts}
 [ -d "$SHARED" ] || SHARED=/work/shared/bench/liggghts
