@@ -1,0 +1,478 @@
+#include "solver/fem_punch.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <set>
+#include <string>
+
+#include <petscsnes.h>
+
+#include "core/error.hpp"
+
+namespace granpen::fem {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr double kMaxPhi = 60.0 * std::numbers::pi / 180.0;
+// Newton: absolute tolerance on the residual norm relative to the reference force c a^2 (or
+// q a^2, gamma a^3), relative tolerance, iteration limit.
+constexpr double kAbsoluteTolerance = 1e-9;
+constexpr double kRelativeTolerance = 1e-10;
+constexpr PetscInt kMaxNewton = 40;
+// An increment that needed at most this many Newton iterations lets the next one grow back.
+constexpr int kEasyNewton = 12;
+
+void check(PetscErrorCode code, const char* what) {
+  if (code != 0) throw ComputeError(std::string("PETSc failed in ") + what);
+}
+
+PetscInt as_petsc(std::size_t i) { return static_cast<PetscInt>(i); }
+
+// The whole discrete problem; its address is the SNES callbacks' context.
+struct Model {
+  const PunchProblem* problem = nullptr;
+  mesh::FemMesh mesh;
+  Mat4 D;
+  ElementInput input;
+  std::size_t elem_begin = 0, elem_end = 0;  // this process's elements
+  PetscInt row_begin = 0, row_end = 0;       // this process's rows
+  std::vector<char> fixed;                   // Dirichlet dofs
+  std::vector<double> prescribed;            // their values this increment
+  std::vector<Vec4> committed;               // plastic strain, my elements x Gauss points
+  std::vector<PointState> states;            // last converged states, same layout
+  std::vector<double> f_ext;                 // external loads (weight, surcharge), all dofs
+  std::vector<std::size_t> intruder_dofs;    // z dofs of the punch nodes
+  std::size_t gauss = 0;
+  Vec full = nullptr;                        // the iterate gathered on every process
+  VecScatter to_all = nullptr;
+
+  std::array<PetscInt, 12> dofs(std::size_t e) const {
+    std::array<PetscInt, 12> d{};
+    for (std::size_t i = 0; i < 6; ++i) {
+      d[2 * i] = as_petsc(2 * mesh.elements[e][i]);
+      d[2 * i + 1] = as_petsc(2 * mesh.elements[e][i] + 1);
+    }
+    return d;
+  }
+  void set_coordinates(std::size_t e) {
+    for (std::size_t i = 0; i < 6; ++i) input.x[i] = mesh.nodes[mesh.elements[e][i]];
+  }
+  Vec12 element_u(const PetscScalar* u, const std::array<PetscInt, 12>& d) const {
+    Vec12 ue;
+    for (std::size_t i = 0; i < 12; ++i) ue(static_cast<Eigen::Index>(i)) = u[d[i]];
+    return ue;
+  }
+};
+
+PetscErrorCode gather(Model& m, Vec x) {
+  PetscCall(VecScatterBegin(m.to_all, x, m.full, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecScatterEnd(m.to_all, x, m.full, INSERT_VALUES, SCATTER_FORWARD));
+  return 0;
+}
+
+PetscErrorCode form_function(SNES snes, Vec x, Vec r, void* ctx) {
+  Model& m = *static_cast<Model*>(ctx);
+  PetscCall(gather(m, x));
+  const PetscScalar* u = nullptr;
+  PetscCall(VecGetArrayRead(m.full, &u));
+  PetscCall(VecSet(r, 0.0));
+  bool failed = false;
+  std::vector<PointState> scratch;
+  for (std::size_t e = m.elem_begin; e < m.elem_end && !failed; ++e) {
+    const auto d = m.dofs(e);
+    m.set_coordinates(e);
+    Vec12 f;
+    try {
+      element_response(m.input, m.element_u(u, d),
+                       std::span(m.committed).subspan((e - m.elem_begin) * m.gauss, m.gauss), f,
+                       nullptr, {});
+    } catch (const ComputeError&) {
+      failed = true;
+      break;
+    }
+    std::array<PetscScalar, 12> v{};
+    for (std::size_t i = 0; i < 12; ++i) {
+      const auto k = static_cast<std::size_t>(d[i]);
+      v[i] = m.fixed[k] ? 0.0 : f(static_cast<Eigen::Index>(i));
+    }
+    PetscCall(VecSetValues(r, 12, d.data(), v.data(), ADD_VALUES));
+  }
+  // External loads and Dirichlet rows, by the owner of each row.
+  for (PetscInt i = m.row_begin; i < m.row_end; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const PetscScalar v = m.fixed[k] ? u[i] - m.prescribed[k] : -m.f_ext[k];
+    PetscCall(VecSetValues(r, 1, &i, &v, ADD_VALUES));
+  }
+  PetscCall(VecRestoreArrayRead(m.full, &u));
+  PetscCall(VecAssemblyBegin(r));
+  PetscCall(VecAssemblyEnd(r));
+  if (failed) PetscCall(SNESSetFunctionDomainError(snes));
+  return 0;
+}
+
+PetscErrorCode form_jacobian(SNES, Vec x, Mat J, Mat, void* ctx) {
+  Model& m = *static_cast<Model*>(ctx);
+  PetscCall(gather(m, x));
+  const PetscScalar* u = nullptr;
+  PetscCall(VecGetArrayRead(m.full, &u));
+  PetscCall(MatZeroEntries(J));
+  for (std::size_t e = m.elem_begin; e < m.elem_end; ++e) {
+    const auto d = m.dofs(e);
+    m.set_coordinates(e);
+    Vec12 f;
+    Mat12 K;
+    try {
+      element_response(m.input, m.element_u(u, d),
+                       std::span(m.committed).subspan((e - m.elem_begin) * m.gauss, m.gauss), f,
+                       &K, {});
+    } catch (const ComputeError&) {
+      K = Mat12::Identity();
+    }
+    // Rows of fixed dofs are identity rows: leave them out here (-1 skips a row in PETSc).
+    std::array<PetscInt, 12> rows = d;
+    for (auto& row : rows)
+      if (m.fixed[static_cast<std::size_t>(row)]) row = -1;
+    Eigen::Matrix<double, 12, 12, Eigen::RowMajor> Kr = K;
+    PetscCall(MatSetValues(J, 12, rows.data(), 12, d.data(), Kr.data(), ADD_VALUES));
+  }
+  PetscCall(VecRestoreArrayRead(m.full, &u));
+  for (PetscInt i = m.row_begin; i < m.row_end; ++i)
+    if (m.fixed[static_cast<std::size_t>(i)]) PetscCall(MatSetValue(J, i, i, 1.0, ADD_VALUES));
+  PetscCall(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
+  return 0;
+}
+
+// Commits the converged iterate: updates the Gauss-point states; returns the punch force and
+// the number of yielded Gauss points (summed over processes).
+std::pair<double, std::size_t> commit(Model& m, Vec x) {
+  check(gather(m, x), "VecScatter");
+  const PetscScalar* u = nullptr;
+  check(VecGetArrayRead(m.full, &u), "VecGetArrayRead");
+  std::vector<double> reaction(m.intruder_dofs.size(), 0.0);
+  double local_force = 0.0;
+  std::size_t plastic = 0;
+  for (std::size_t e = m.elem_begin; e < m.elem_end; ++e) {
+    const auto d = m.dofs(e);
+    m.set_coordinates(e);
+    Vec12 f;
+    const std::size_t off = (e - m.elem_begin) * m.gauss;
+    element_response(m.input, m.element_u(u, d), std::span(m.committed).subspan(off, m.gauss), f,
+                     nullptr, std::span(m.states).subspan(off, m.gauss));
+    for (std::size_t i = 0; i < 6; ++i) {
+      const std::size_t node = m.mesh.elements[e][i];
+      if ((m.mesh.tags[node] & mesh::kTagIntruder) != 0U) local_force -= f(static_cast<Eigen::Index>(2 * i + 1));
+    }
+  }
+  check(VecRestoreArrayRead(m.full, &u), "VecRestoreArrayRead");
+  for (std::size_t k = 0; k < m.states.size(); ++k) {
+    m.committed[k] = m.states[k].plastic_strain;
+    if (m.states[k].region != ReturnRegion::kElastic) ++plastic;
+  }
+  // External loads on the punch nodes belong to the punch's reaction: F = -(f_int - f_ext)_z.
+  PetscMPIInt rank = 0;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  if (rank == 0)
+    for (std::size_t k : m.intruder_dofs) local_force += m.f_ext[k];
+  double force = 0.0;
+  unsigned long long count = plastic, total = 0;
+  MPI_Allreduce(&local_force, &force, 1, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
+  MPI_Allreduce(&count, &total, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, PETSC_COMM_WORLD);
+  return {force, static_cast<std::size_t>(total)};
+}
+
+NodalFields nodal_fields(Model& m, Vec x) {
+  const std::size_t n = m.mesh.nodes.size();
+  constexpr std::size_t kFields = 7;  // 4 stresses, eq. plastic strain, plastic fraction, weight
+  std::vector<double> local(kFields * n, 0.0), sum(kFields * n, 0.0);
+  for (std::size_t e = m.elem_begin; e < m.elem_end; ++e) {
+    const std::size_t off = (e - m.elem_begin) * m.gauss;
+    Vec4 s = Vec4::Zero();
+    double ep = 0.0, yielded = 0.0;
+    for (std::size_t q = 0; q < m.gauss; ++q) {
+      s += m.states[off + q].stress;
+      ep += equivalent_plastic_strain(m.states[off + q].plastic_strain);
+      yielded += m.states[off + q].region != ReturnRegion::kElastic ? 1.0 : 0.0;
+    }
+    const double g = static_cast<double>(m.gauss);
+    for (std::size_t node : m.mesh.elements[e]) {
+      double* v = &local[kFields * node];
+      for (Eigen::Index c = 0; c < 4; ++c) v[c] += s(c) / g;
+      v[4] += ep / g;
+      v[5] += yielded / g;
+      v[6] += 1.0;
+    }
+  }
+  MPI_Reduce(local.data(), sum.data(), static_cast<int>(local.size()), MPI_DOUBLE, MPI_SUM, 0,
+             PETSC_COMM_WORLD);
+  PetscMPIInt rank = 0;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  NodalFields out;
+  check(gather(m, x), "VecScatter");
+  if (rank != 0) return out;
+  const PetscScalar* u = nullptr;
+  check(VecGetArrayRead(m.full, &u), "VecGetArrayRead");
+  for (std::size_t i = 0; i < n; ++i) {
+    const double* v = &sum[kFields * i];
+    const double w = v[6] > 0.0 ? v[6] : 1.0;
+    out.u_r.push_back(u[2 * i]);
+    out.u_z.push_back(u[2 * i + 1]);
+    out.sigma_rr.push_back(v[0] / w);
+    out.sigma_zz.push_back(v[1] / w);
+    out.sigma_tt.push_back(v[2] / w);
+    out.sigma_rz.push_back(v[3] / w);
+    out.plastic_strain.push_back(v[4] / w);
+    out.plastic.push_back(v[5] / w);
+  }
+  check(VecRestoreArrayRead(m.full, &u), "VecRestoreArrayRead");
+  return out;
+}
+
+}  // namespace
+
+void validate(const PunchProblem& p) {
+  validate(p.material);
+  if (!(p.surcharge >= 0.0)) throw InputError("surcharge q must be >= 0 Pa");
+  if (!(p.unit_weight >= 0.0)) throw InputError("unit weight gamma must be >= 0 N/m3");
+  if (!(p.displacement > 0.0)) throw InputError("displacement (final settlement) must be > 0 m");
+  if (p.increments < 1 || p.increments > 100000)
+    throw InputError("increments = " + std::to_string(p.increments) + " must be in [1, 100000]");
+  if (p.max_cuts < 0 || p.max_cuts > 30)
+    throw InputError("max_cuts = " + std::to_string(p.max_cuts) + " must be in [0, 30]");
+  if (!(p.plateau_tolerance >= 0.0)) throw InputError("plateau_tolerance must be >= 0");
+  if (p.k0 >= 0.0 && !(p.k0 > 0.0 && p.k0 < 5.0)) throw InputError("K0 must be in (0, 5)");
+  if (p.material.phi >= kMaxPhi) throw InputError("friction angle phi must be < 60 deg");
+  triangle_rule(p.quadrature);
+}
+
+PunchResult run_punch(const PunchProblem& problem,
+                      const std::function<void(const IncrementRecord&)>& progress) {
+  validate(problem);
+  PetscBool initialised = PETSC_FALSE;
+  check(PetscInitialized(&initialised), "PetscInitialized");
+  if (!initialised) throw ComputeError("PETSc is not initialised (granpen fem initialises it)");
+  const auto start = Clock::now();
+  PetscMPIInt rank = 0, size = 1;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+
+  Model m;
+  m.problem = &problem;
+  m.mesh = mesh::build_fem_mesh(problem.mesh);
+  m.D = elastic_matrix(problem.material.youngs_modulus, problem.material.poisson_ratio);
+  m.input.symmetry = problem.symmetry;
+  m.input.rule = triangle_rule(problem.quadrature);
+  m.input.material = &problem.material;
+  m.input.elastic = &m.D;
+  m.input.initial = {problem.surcharge, problem.unit_weight,
+                     problem.k0 >= 0.0 ? problem.k0 : 1.0 - std::sin(problem.material.phi)};
+  m.gauss = m.input.rule.size();
+  const std::size_t ne = m.mesh.elements.size(), nn = m.mesh.nodes.size(), N = 2 * nn;
+  const auto usize = static_cast<std::size_t>(size), urank = static_cast<std::size_t>(rank);
+  m.elem_begin = ne * urank / usize;
+  m.elem_end = ne * (urank + 1) / usize;
+  m.committed.assign((m.elem_end - m.elem_begin) * m.gauss, Vec4::Zero());
+  m.states.assign(m.committed.size(), PointState{});
+
+  // Boundary conditions: axis and outer side u_r = 0, bottom fixed, punch u_z prescribed
+  // (rough: u_r = 0 too).
+  m.fixed.assign(N, 0);
+  for (std::size_t i = 0; i < nn; ++i) {
+    const unsigned t = m.mesh.tags[i];
+    if ((t & (mesh::kTagAxis | mesh::kTagOuter | mesh::kTagBottom)) != 0U) m.fixed[2 * i] = 1;
+    if ((t & mesh::kTagBottom) != 0U) m.fixed[2 * i + 1] = 1;
+    if ((t & mesh::kTagIntruder) != 0U) {
+      m.fixed[2 * i + 1] = 1;
+      m.intruder_dofs.push_back(2 * i + 1);
+      if (problem.rough) m.fixed[2 * i] = 1;
+    }
+  }
+  m.prescribed.assign(N, 0.0);
+  // External loads: weight and the surcharge on the free surface.
+  m.f_ext.assign(N, 0.0);
+  for (std::size_t e = 0; e < ne; ++e) {
+    m.set_coordinates(e);
+    Vec12 fe = Vec12::Zero();
+    element_weight(m.input, fe);
+    const auto d = m.dofs(e);
+    for (std::size_t i = 0; i < 12; ++i) m.f_ext[static_cast<std::size_t>(d[i])] += fe(static_cast<Eigen::Index>(i));
+  }
+  for (const auto& edge : m.mesh.surface_edges) {
+    const auto loads = surface_pressure_loads(
+        {m.mesh.nodes[edge[0]].x, m.mesh.nodes[edge[1]].x, m.mesh.nodes[edge[2]].x},
+        problem.surcharge, problem.symmetry);
+    for (std::size_t i = 0; i < 3; ++i) m.f_ext[2 * edge[i] + 1] += loads[i];
+  }
+
+  // PETSc objects.
+  Vec x = nullptr, r = nullptr;
+  check(VecCreateMPI(PETSC_COMM_WORLD, PETSC_DECIDE, as_petsc(N), &x), "VecCreateMPI");
+  check(VecDuplicate(x, &r), "VecDuplicate");
+  check(VecGetOwnershipRange(x, &m.row_begin, &m.row_end), "VecGetOwnershipRange");
+  check(VecScatterCreateToAll(x, &m.to_all, &m.full), "VecScatterCreateToAll");
+  // Preallocation from the element connectivity.
+  const auto nlocal = static_cast<std::size_t>(m.row_end - m.row_begin);
+  std::vector<std::set<PetscInt>> pattern(nlocal);
+  for (std::size_t e = 0; e < ne; ++e) {
+    const auto d = m.dofs(e);
+    for (PetscInt row : d)
+      if (row >= m.row_begin && row < m.row_end)
+        pattern[static_cast<std::size_t>(row - m.row_begin)].insert(d.begin(), d.end());
+  }
+  std::vector<PetscInt> d_nnz(nlocal, 0), o_nnz(nlocal, 0);
+  for (std::size_t i = 0; i < nlocal; ++i)
+    for (PetscInt c : pattern[i]) (c >= m.row_begin && c < m.row_end ? d_nnz : o_nnz)[i]++;
+  Mat J = nullptr;
+  check(MatCreateAIJ(PETSC_COMM_WORLD, as_petsc(nlocal), as_petsc(nlocal), as_petsc(N),
+                     as_petsc(N), 0, d_nnz.data(), 0, o_nnz.data(), &J),
+        "MatCreateAIJ");
+  check(MatSetOption(J, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE), "MatSetOption");
+
+  SNES snes = nullptr;
+  check(SNESCreate(PETSC_COMM_WORLD, &snes), "SNESCreate");
+  check(SNESSetOptionsPrefix(snes, problem.options_prefix.c_str()), "SNESSetOptionsPrefix");
+  check(SNESSetType(snes, SNESNEWTONLS), "SNESSetType");
+  SNESLineSearch ls = nullptr;
+  check(SNESGetLineSearch(snes, &ls), "SNESGetLineSearch");
+  check(SNESLineSearchSetType(ls, SNESLINESEARCHBT), "SNESLineSearchSetType");
+  KSP ksp = nullptr;
+  PC pc = nullptr;
+  check(SNESGetKSP(snes, &ksp), "SNESGetKSP");
+  check(KSPSetType(ksp, KSPPREONLY), "KSPSetType");
+  check(KSPGetPC(ksp, &pc), "KSPGetPC");
+  check(PCSetType(pc, PCLU), "PCSetType");
+  if (size > 1) check(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS), "PCFactorSetMatSolverType");
+  const double a = problem.mesh.intruder_radius;
+  const double stress_scale =
+      std::max({problem.material.cohesion, problem.surcharge, problem.unit_weight * a});
+  check(SNESSetTolerances(snes, kAbsoluteTolerance * stress_scale * a * a, kRelativeTolerance,
+                          PETSC_DEFAULT, kMaxNewton, PETSC_DEFAULT),
+        "SNESSetTolerances");
+  check(SNESSetFunction(snes, r, form_function, &m), "SNESSetFunction");
+  check(SNESSetJacobian(snes, J, J, form_jacobian, &m), "SNESSetJacobian");
+  check(SNESSetFromOptions(snes), "SNESSetFromOptions");
+
+  PunchResult result;
+  result.processes = size;
+  result.nodes = nn;
+  result.elements = ne;
+  result.dofs = N;
+  result.min_edge = m.mesh.min_edge;
+  {
+    KSPType kt = nullptr;
+    PCType pt = nullptr;
+    MatSolverType st = nullptr;
+    check(KSPGetType(ksp, &kt), "KSPGetType");
+    check(PCGetType(pc, &pt), "PCGetType");
+    result.linear_solver = std::string(kt ? kt : "?") + "/" + (pt ? pt : "?");
+    if (PCFactorGetMatSolverType(pc, &st) == 0 && st != nullptr)
+      result.linear_solver += std::string("/") + st;
+  }
+  const double area = problem.symmetry == Symmetry::kAxisymmetric ? std::numbers::pi * a * a : a;
+
+  check(VecSet(x, 0.0), "VecSet");
+  Vec saved = nullptr, last_step = nullptr;
+  check(VecDuplicate(x, &saved), "VecDuplicate");
+  check(VecDuplicate(x, &last_step), "VecDuplicate");
+  check(VecSet(last_step, 0.0), "VecSet");
+  double last_increment = 0.0;  // settlement of the last converged increment [m]
+  auto record = [&](IncrementRecord rec, double force, std::size_t plastic) {
+    rec.force = force;
+    rec.pressure = force / area;
+    rec.plastic_points = plastic;
+    result.curve.push_back(rec);
+    if (rank == 0 && progress) progress(rec);
+  };
+  {
+    const auto [force, plastic] = commit(m, x);
+    record(IncrementRecord{}, force, plastic);
+  }
+  const double nominal = problem.displacement / problem.increments;
+  double step = nominal, settled = 0.0;
+  int index = 0, flat = 0;
+  std::string failure;
+  while (settled < problem.displacement * (1.0 - 1e-12)) {
+    const auto t0 = Clock::now();
+    check(VecCopy(x, saved), "VecCopy");
+    int cuts = 0;
+    IncrementRecord rec;
+    while (true) {
+      const double target = std::min(problem.displacement, settled + step);
+      // Predictor: the last converged increment's displacement field, scaled to this one.
+      check(VecCopy(saved, x), "VecCopy");
+      if (last_increment > 0.0)
+        check(VecAXPY(x, (target - settled) / last_increment, last_step), "VecAXPY");
+      for (std::size_t k : m.intruder_dofs) m.prescribed[k] = -target;
+      // Initial guess: the previous solution with the new prescribed values.
+      for (PetscInt i = m.row_begin; i < m.row_end; ++i)
+        if (m.fixed[static_cast<std::size_t>(i)])
+          check(VecSetValue(x, i, m.prescribed[static_cast<std::size_t>(i)], INSERT_VALUES),
+                "VecSetValue");
+      check(VecAssemblyBegin(x), "VecAssemblyBegin");
+      check(VecAssemblyEnd(x), "VecAssemblyEnd");
+      check(SNESSolve(snes, nullptr, x), "SNESSolve");
+      SNESConvergedReason reason;
+      check(SNESGetConvergedReason(snes, &reason), "SNESGetConvergedReason");
+      PetscInt its = 0, lits = 0;
+      check(SNESGetIterationNumber(snes, &its), "SNESGetIterationNumber");
+      check(SNESGetLinearSolveIterations(snes, &lits), "SNESGetLinearSolveIterations");
+      rec.newton_iterations += static_cast<int>(its);
+      rec.linear_iterations += static_cast<int>(lits);
+      if (reason > 0) {
+        settled = target;
+        break;
+      }
+      if (++cuts > problem.max_cuts) {
+        const char* why = nullptr;
+        SNESGetConvergedReasonString(snes, &why);
+        failure = "increment " + std::to_string(index + 1) + " at settlement " +
+                  std::to_string(target) + " m did not converge after " +
+                  std::to_string(problem.max_cuts) + " halvings (" + (why ? why : "?") + ")";
+        break;
+      }
+      step *= 0.5;
+    }
+    if (!failure.empty()) {
+      check(VecCopy(saved, x), "VecCopy");
+      break;
+    }
+    check(VecWAXPY(last_step, -1.0, saved, x), "VecWAXPY");
+    last_increment = settled - (result.curve.back().displacement);
+    const auto [force, plastic] = commit(m, x);
+    rec.index = ++index;
+    rec.displacement = settled;
+    rec.cuts = cuts;
+    rec.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    result.newton_iterations += rec.newton_iterations;
+    const double previous = result.curve.back().force;
+    record(rec, force, plastic);
+    if (cuts == 0 && rec.newton_iterations <= kEasyNewton) step = std::min(nominal, 2.0 * step);
+    const bool rise_small =
+        std::abs(force - previous) <= problem.plateau_tolerance * std::abs(force);
+    flat = rise_small && plastic > 0 ? flat + 1 : 0;
+    if (flat >= problem.plateau_increments) {
+      result.plateau = true;
+      break;
+    }
+  }
+  result.fields = nodal_fields(m, x);
+  VecScatterDestroy(&m.to_all);
+  VecDestroy(&m.full);
+  VecDestroy(&saved);
+  VecDestroy(&last_step);
+  VecDestroy(&x);
+  VecDestroy(&r);
+  MatDestroy(&J);
+  SNESDestroy(&snes);
+  result.failure = failure;
+  result.limit_force = result.curve.back().force;
+  result.limit_pressure = result.curve.back().pressure;
+  result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  result.mesh = std::move(m.mesh);
+  return result;
+}
+
+}  // namespace granpen::fem
