@@ -1,0 +1,52 @@
+// `granpen run`, the README's main job: the closed-form table and files stay as they were; the
+// full job adds the slip-line field, the short DEM run and the report (about a minute).
+#include <filesystem>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_run.hpp"
+#include "core/atomic_file.hpp"
+#include "core/csv.hpp"
+
+namespace granpen::test {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(RunCli, ModelOnlyKeepsTheClosedFormJob) {
+  const auto dir = scratch_dir("run_model_only");
+  const auto r = run_granpen("run --model-only", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("ANGULAR, Theta = 30 deg, R = 28.6 mm, C = 2.1 kPa"));
+  EXPECT_EQ(read_csv(dir / "granpen-run/wg_malt_curve.csv").rows(), 100u);
+  EXPECT_FALSE(std::filesystem::exists(dir / "granpen-run/report"));
+}
+
+TEST(RunCli, FullJobWritesFieldDemAndReport) {
+  const auto dir = scratch_dir("run_full");
+  const auto r = run_granpen("run --threads 1", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* step : {"[1/4]", "[2/4]", "[3/4]", "[4/4]", "D_TS = ", "D_LB = "})
+    EXPECT_THAT(r.output, HasSubstr(step));
+  const auto out = dir / "granpen-run";
+  EXPECT_EQ(read_csv(out / "wg_malt_curve.csv").rows(), 100u);
+  EXPECT_THAT(read_text_file(out / "slipline_field.vtu"), HasSubstr("<VTKFile"));
+  const auto j = nlohmann::json::parse(read_text_file(out / "report/study.json"));
+  ASSERT_EQ(j["cases"].size(), 1u);
+  const auto& runs = j["cases"][0]["runs"];
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_GT(runs[0]["rows"].get<int>(), 100);  // 13.9 mm of travel in 0.1 mm rows
+  EXPECT_GT(j["cases"][0]["D_TS"]["mean"].get<double>(), 0.0);
+  EXPECT_GT(runs[1]["D_LB"]["mean"].get<double>(), 0.0);
+  EXPECT_THAT(read_text_file(out / "report/report.html"), HasSubstr("<svg"));
+  // A second run reuses the layer and both DEM runs.
+  const auto again = run_granpen("run --threads 1", dir);
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_THAT(again.output, HasSubstr("angular_t30_C0: up to date, reused"));
+  EXPECT_THAT(again.output, HasSubstr("angular_t30_C2100: up to date, reused"));
+}
+
+}  // namespace
+}  // namespace granpen::test
