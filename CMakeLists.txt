@@ -56,3 +56,9 @@ if(GRANPEN_BUILD_BENCH)
     message(STATUS "Google Benchmark not found: bench/ is not built")
   endif()
 endif()
+
+# libFuzzer targets of the parsers (clang only; fuzz/CMakeLists.txt says how to build and run).
+option(GRANPEN_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(GRANPEN_FUZZ)
+  add_subdirectory(fuzz)
+endif()

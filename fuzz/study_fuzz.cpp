@@ -1,0 +1,10 @@
+// libFuzzer entry point: granpen::fuzz::study_one (fuzz/targets_compare.hpp).
+#include <cstddef>
+#include <cstdint>
+
+#include "fuzz/targets_compare.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  granpen::fuzz::study_one(granpen::fuzz::as_text(data, size));
+  return 0;
+}

@@ -1,0 +1,10 @@
+// libFuzzer entry point: granpen::fuzz::toml_reader_one (fuzz/targets.hpp).
+#include <cstddef>
+#include <cstdint>
+
+#include "fuzz/targets.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  granpen::fuzz::toml_reader_one(granpen::fuzz::as_text(data, size));
+  return 0;
+}
