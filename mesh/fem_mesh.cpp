@@ -98,20 +98,24 @@ void validate(const FemMeshSpec& s) {
 // Points of the segment p -> q (p included, q excluded) spaced by the size field.
 void discretize(const FemMeshSpec& s, Point p, Point q, std::vector<Point>& out) {
   const double length = std::hypot(q.x - p.x, q.y - p.y);
-  // March the arc length with the local size, then stretch to land on q.
+  // March the arc length with the local size; the first step past q is then scaled onto q, so
+  // every interval shrinks by the same factor (< 1 + h / length) and none is left tiny.
   std::vector<double> t{0.0};
+  double end = 1.0;
   while (true) {
     const double u = t.back();
     const double h = fem_mesh_size(s, p.x + (q.x - p.x) * u, p.y + (q.y - p.y) * u);
     const double next = u + h / length;
-    if (next >= 1.0) break;
+    if (next >= 1.0) {
+      // Land on q with the nearer of `u` and `next` (merge a short last piece).
+      end = (next - 1.0 < 1.0 - u || t.size() == 1) ? next : u;
+      if (end == u) t.pop_back();
+      break;
+    }
     t.push_back(next);
   }
-  const double last = t.back();
-  const double n = static_cast<double>(t.size());
-  // Remaining gap (1 - last) shared evenly among the intervals.
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    const double u = t[i] + (1.0 - last) * static_cast<double>(i) / n;
+  for (const double ti : t) {
+    const double u = ti / end;
     out.push_back({p.x + (q.x - p.x) * u, p.y + (q.y - p.y) * u});
   }
 }
