@@ -1,5 +1,6 @@
 // The `granpen` command line: parse, run the chosen subcommand, report errors in one line.
 #include <algorithm>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <map>
@@ -7,6 +8,8 @@
 #include "app/command.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
+
+#include <unistd.h>
 
 namespace granpen::app {
 
@@ -21,7 +24,23 @@ Registration::Registration(std::string name, int order, Factory factory) {
 
 }  // namespace granpen::app
 
+namespace {
+
+// OpenMP threads that spin at barriers (libgomp's default) are descheduled when other processes
+// compete for the cores, and a 2-thread DEM run then falls far below 1-thread speed (measured in
+// docs/performance.md); sleeping at barriers costs a few microseconds per DEM step on an idle
+// machine. libgomp reads OMP_WAIT_POLICY only when it is loaded, so unless the user chose a
+// policy granpen re-executes itself once with "passive". If the re-exec fails it simply goes on.
+void prefer_passive_openmp_wait(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
+  if (::setenv("OMP_WAIT_POLICY", "passive", 1) != 0) return;
+  ::execv("/proc/self/exe", argv);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  prefer_passive_openmp_wait(argv);
   using namespace granpen::app;
   CLI::App app{
       "granpen: resistive force on a cone or punch pushed into a dry or wet granular layer.\n"
