@@ -1,12 +1,7 @@
 # Google Benchmark programs: every bench/*_bench.cpp becomes bench_<name>.
 # Run them by hand (they are not tests); figures go to docs/performance.md.
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
-set(granpen_libs)
-foreach(lib core mesh solver dem compare)
-  if(TARGET granpen::${lib})
-    list(APPEND granpen_libs granpen::${lib})
-  endif()
-endforeach()
+granpen_available_libraries(granpen_libs)
 foreach(src ${bench_sources})
   get_filename_component(stem ${src} NAME_WE)
   string(REGEX REPLACE "_bench$" "" stem ${stem})

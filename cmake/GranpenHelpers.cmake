@@ -37,3 +37,15 @@ function(granpen_add_library name)
                         PRIVATE ${ARG_PRIVATE_LIBS})
   granpen_target_defaults(granpen_${name})
 endfunction()
+
+# granpen_available_libraries(OUT): the granpen:: library targets defined so far, in dependency
+# order (tests and benchmarks link all of them).
+function(granpen_available_libraries out)
+  set(libs)
+  foreach(lib core mesh solver dem compare)
+    if(TARGET granpen::${lib})
+      list(APPEND libs granpen::${lib})
+    endif()
+  endforeach()
+  set(${out} ${libs} PARENT_SCOPE)
+endfunction()

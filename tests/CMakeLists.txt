@@ -3,12 +3,7 @@
 # settings in an optional tests.cmake (it sees the target name in ${test_target}).
 # Test data shipped with the sources is reached through GRANPEN_SOURCE_DIR; the executable
 # under test through GRANPEN_EXE.
-set(granpen_libs)
-foreach(lib core mesh solver dem compare)
-  if(TARGET granpen::${lib})
-    list(APPEND granpen_libs granpen::${lib})
-  endif()
-endforeach()
+granpen_available_libraries(granpen_libs)
 
 file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${test_dirs})
