@@ -35,6 +35,8 @@ struct CompareOptions {
 
 int run(const CompareOptions& o) {
   const compare::Study study = compare::load_study(o.study);
+  if (o.threads < 0)
+    throw InputError("--threads = " + std::to_string(o.threads) + " must be >= 0 (0: all cores)");
   const std::filesystem::path out = o.out_dir.empty() ? "compare-" + study.name : o.out_dir;
   std::error_code ec;
   std::filesystem::create_directories(out, ec);

@@ -38,6 +38,8 @@ struct DemOptions {
 };
 
 dem::RunControl control(const DemOptions& o) {
+  if (o.threads < 0)
+    throw InputError("--threads = " + std::to_string(o.threads) + " must be >= 0 (0: all cores)");
   dem::RunControl ctl;
   ctl.threads = o.threads > 0 ? o.threads : omp_get_max_threads();
   std::filesystem::create_directories(o.out);

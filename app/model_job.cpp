@@ -1,19 +1,43 @@
 #include "app/model_job.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <ostream>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.hpp"
 #include "core/citations.hpp"
 #include "core/csv.hpp"
+#include "core/error.hpp"
 #include "core/units.hpp"
 #include "core/version.hpp"
 
 namespace granpen::app {
 
+namespace {
+
+// Each input is finite and in range on its own, but products such as rho_g g z_p R_p^2 can still
+// overflow a double (1e308 kg/m3, 1e308 m/s2): refuse, naming the inputs, instead of writing inf.
+void require_finite_curve(const ModelJob& job, const Table& table) {
+  for (std::size_t j = 0; j < table.columns.size(); ++j)
+    for (const double v : table.columns[j])
+      if (!std::isfinite(v))
+        throw InputError(table.names[j] + " = " + format_number(v) +
+                         " overflows: the inputs are out of any physical scale (R = " +
+                         format_number(job.cone.radius) + " m, rho_g = " +
+                         format_number(job.layer.density) + " kg/m3, g = " +
+                         format_number(job.layer.gravity) + " m/s2, C' = " +
+                         format_number(job.layer.cohesion) + " Pa)");
+}
+
+}  // namespace
+
 void run_model_job(const ModelJob& job, std::ostream& out) {
+  if (!std::isfinite(job.depth_max) || !std::isfinite(wgmalt::burial_depth(job.cone)))
+    throw InputError("radius R = " + format_number(job.cone.radius) +
+                     " m is too large: the burial depth R / tan(Theta) overflows");
   const wgmalt::Coefficients k = wgmalt::coefficients(job.cone, job.layer);
 
   Table table;
@@ -26,6 +50,7 @@ void run_model_job(const ModelJob& job, std::ostream& out) {
     for (std::size_t j = 0; const double v : {z, p.R_p, p.V_p, p.S_p, f.F_dry, f.F_C, f.F_wet})
       table.columns[j++].push_back(v);
   }
+  require_finite_curve(job, table);
 
   char line[256];
   out << "WG-MALT (Iikawa & Katsuragi 2024, Eqs. 10-13), material " << job.material.name << "\n";

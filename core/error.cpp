@@ -54,6 +54,8 @@ void require_in_range(std::string_view what, double value_si, const Range& range
   msg.append(" = ").append(format_number(value_si / scale));
   if (!unit.empty()) msg.append(" ").append(unit);
   msg.append(" must be ");
+  // inf passes a one-sided "> 0" test on paper but is never a usable value: say so.
+  if (!std::isfinite(value_si)) msg.append("finite and ");
   const bool interval = range.lo_bound != Bound::kNone && range.hi_bound != Bound::kNone;
   if (interval) msg.append("in ");
   msg.append(range.describe(scale, unit));

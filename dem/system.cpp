@@ -38,7 +38,8 @@ T get(const std::string& in, std::size_t& pos) {
 template <class T>
 void get_vec(const std::string& in, std::size_t& pos, std::vector<T>& v) {
   const auto n = get<std::uint64_t>(in, pos);
-  if (pos + n * sizeof(T) > in.size()) throw FileError("checkpoint is truncated");
+  // n * sizeof(T) could wrap for a corrupted count: compare by division.
+  if (n > (in.size() - pos) / sizeof(T)) throw FileError("checkpoint is truncated");
   v.resize(n);
   std::memcpy(v.data(), in.data() + pos, n * sizeof(T));
   pos += n * sizeof(T);
@@ -777,6 +778,23 @@ void System::deserialize(const std::string& in, std::size_t& pos) {
   get_vec(in, pos, nbr_j_);
   if (get<std::uint8_t>(in, pos) != 0) cone_ = get<ConeState>(in, pos);
   else cone_.reset();
+  // Every per-particle array has one entry per particle and the neighbour list is a valid CSR
+  // over them: a checkpoint that says otherwise is refused before a step indexes out of range.
+  const std::size_t n = p_.size();
+  for (const auto* v : {&p_.y, &p_.z, &p_.vx, &p_.vy, &p_.vz, &p_.wx, &p_.wy, &p_.wz, &p_.fx, &p_.fy,
+                        &p_.fz, &p_.tx, &p_.ty, &p_.tz, &p_.radius, &p_.mass, &inv_mass_,
+                        &inv_inertia_, &x0_, &y0_, &z0_})
+    if (v->size() != n) throw FileError("checkpoint is corrupted (particle arrays of different lengths)");
+  if (p_.id.size() != n || nbr_start_.size() != n + 1 || nbr_start_.front() != 0 ||
+      nbr_start_.back() != nbr_j_.size() || !std::is_sorted(nbr_start_.begin(), nbr_start_.end()))
+    throw FileError("checkpoint is corrupted (neighbour list)");
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k)
+      if (nbr_j_[k] <= i || nbr_j_[k] >= n) throw FileError("checkpoint is corrupted (neighbour list)");
+    if (!(p_.radius[i] > 0.0 && p_.mass[i] > 0.0 && inv_mass_[i] >= 0.0 && inv_inertia_[i] >= 0.0) ||
+        !std::isfinite(p_.x[i] + p_.y[i] + p_.z[i] + p_.radius[i] + p_.mass[i]))
+      throw FileError("checkpoint is corrupted (particle " + std::to_string(i) + ")");
+  }
   if (hist_.size() != nbr_j_.size() * static_cast<std::size_t>(model_.stride) ||
       floor_hist_.size() != p_.size() * static_cast<std::size_t>(model_.wall_stride))
     throw FileError("checkpoint was written with another contact model (history layout differs)");

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <limits>
 #include <numeric>
+#include <string_view>
 
 #include "core/atomic_file.hpp"
 #include "core/citations.hpp"
@@ -22,6 +23,19 @@ constexpr double kProgressEvery = 1.0;          // [s] wall time between progres
 constexpr double kInsertionMargin = 1.08;       // extra grains inserted, removed by the trim
 constexpr double kRestCheckEvery = 2.0e-3;      // [s] simulated time between rest checks
 constexpr char kCheckpointMagic[] = "GRANPEN-DEM-CHECKPOINT";
+
+// 64-bit FNV-1a over the checkpoint's bytes (Fowler, Noll & Vo): detects truncation and
+// corruption of the file, not tampering.
+std::uint64_t checkpoint_checksum(std::string_view bytes) {
+  constexpr std::uint64_t kFnvOffset = 14695981039346656037ull;
+  constexpr std::uint64_t kFnvPrime = 1099511628211ull;
+  std::uint64_t h = kFnvOffset;
+  for (const char ch : bytes) {
+    h ^= static_cast<unsigned char>(ch);
+    h *= kFnvPrime;
+  }
+  return h;
+}
 
 /// splitmix64: a small, portable, seedable generator (same stream on every platform).
 struct Rng {
@@ -480,41 +494,73 @@ void write_checkpoint(const std::filesystem::path& path, const DemCase& c, const
   put(static_cast<std::uint64_t>(st.rows.size()));
   for (const auto& r : st.rows) put(r);
   sys.serialize(out);
+  put(checkpoint_checksum(out));
   write_file_atomic(path, out);
 }
 
 void read_checkpoint(const std::filesystem::path& path, const DemCase& c, System& sys,
                      PenetrateState& st) {
   const std::string in = read_text_file(path);
+  const std::string where = path.string() + ": ";
   std::size_t pos = 0;
   const std::string magic(kCheckpointMagic);
-  if (in.size() < magic.size() + 1 || in.compare(0, magic.size(), magic) != 0)
-    throw FileError(path.string() + ": not a granpen DEM checkpoint");
+  if (in.size() < magic.size() + 1 || in.compare(0, magic.size(), magic) != 0 || in[magic.size()] != '\0')
+    throw FileError(where + "not a granpen DEM checkpoint");
   pos = magic.size() + 1;
   auto get = [&](auto& v) {
-    if (pos + sizeof(v) > in.size()) throw FileError(path.string() + ": checkpoint is truncated");
+    if (sizeof(v) > in.size() - pos) throw FileError(where + "checkpoint is truncated");
     std::memcpy(&v, in.data() + pos, sizeof(v));
     pos += sizeof(v);
   };
   std::uint32_t version = 0;
   get(version);
   if (version != kCheckpointVersion)
-    throw FileError(path.string() + ": checkpoint version " + std::to_string(version) +
+    throw FileError(where + "checkpoint version " + std::to_string(version) +
                     ", this granpen reads version " + std::to_string(kCheckpointVersion));
+  // The checksum covers every byte before it: a truncated or corrupted file is refused here,
+  // before anything of it is used.
+  std::uint64_t stored = 0;
+  if (in.size() - pos < sizeof(stored)) throw FileError(where + "checkpoint is truncated");
+  const std::string_view body(in.data(), in.size() - sizeof(stored));
+  std::memcpy(&stored, in.data() + body.size(), sizeof(stored));
+  if (stored != checkpoint_checksum(body))
+    throw FileError(where + "checkpoint is truncated or corrupted (checksum mismatch)");
+  const std::size_t end = body.size();
+  auto get_in_body = [&](auto& v) {
+    if (sizeof(v) > end - pos) throw FileError(where + "checkpoint is corrupted (record past its end)");
+    std::memcpy(&v, in.data() + pos, sizeof(v));
+    pos += sizeof(v);
+  };
   std::uint64_t len = 0;
-  get(len);
-  if (pos + len > in.size()) throw FileError(path.string() + ": checkpoint is truncated");
+  get_in_body(len);
+  if (len > end - pos) throw FileError(where + "checkpoint is corrupted (fingerprint past its end)");
   const std::string fp = in.substr(pos, len);
   pos += len;
-  get(st.free_surface); get(st.relax_steps); get(st.total_steps); get(st.row_steps); get(st.done);
-  get(st.sum_fx); get(st.sum_fy); get(st.sum_fz); get(st.samples);
+  const std::size_t n_layer = sys.particles().size();
+  if (fp != fingerprint(c, n_layer))
+    throw InputError(where + "checkpoint belongs to another case or layer (" + fp + ")");
+  get_in_body(st.free_surface); get_in_body(st.relax_steps); get_in_body(st.total_steps);
+  get_in_body(st.row_steps); get_in_body(st.done);
+  get_in_body(st.sum_fx); get_in_body(st.sum_fy); get_in_body(st.sum_fz); get_in_body(st.samples);
   std::uint64_t nrows = 0;
-  get(nrows);
+  get_in_body(nrows);
+  if (nrows > (end - pos) / sizeof(ForceRow))
+    throw FileError(where + "checkpoint is corrupted (force rows past its end)");
   st.rows.resize(nrows);
-  for (auto& r : st.rows) get(r);
-  sys.deserialize(in, pos);
-  if (fp != fingerprint(c, sys.particles().size()))
-    throw InputError(path.string() + ": checkpoint belongs to another case or layer (" + fp + ")");
+  for (auto& r : st.rows) get_in_body(r);
+  if (!(st.row_steps > 0 && st.relax_steps >= 0 && st.done >= 0 && st.done <= st.total_steps &&
+        st.samples >= 0))
+    throw FileError(where + "checkpoint is corrupted (step counters out of range)");
+  try {
+    sys.deserialize(std::string(body), pos);
+  } catch (const FileError& e) {
+    throw FileError(where + e.what());
+  }
+  if (pos != end) throw FileError(where + "checkpoint is corrupted (trailing bytes)");
+  if (sys.particles().size() != n_layer)
+    throw InputError(where + "checkpoint belongs to another case or layer (" +
+                     std::to_string(sys.particles().size()) + " particles, the layer has " +
+                     std::to_string(n_layer) + ")");
 }
 
 void write_rows(const std::filesystem::path& path, const std::vector<ForceRow>& rows) {
@@ -532,6 +578,12 @@ void write_rows(const std::filesystem::path& path, const std::vector<ForceRow>& 
 }
 
 }  // namespace
+
+void verify_checkpoint(const std::filesystem::path& path, const DemCase& c, const Layer& layer) {
+  System sys(system_config(c, 1), material_model(c), particles_from_layer(layer, c.particles.density));
+  PenetrateState st;
+  read_checkpoint(path, c, sys, st);
+}
 
 PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl& ctl,
                           const PenetrateOptions& opt) {

@@ -32,7 +32,8 @@ struct RunControl {
 };
 
 /// Checkpoint format version (bump on any layout change).
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+// 2: a 64-bit checksum of all preceding bytes ends the file (issue 7).
+inline constexpr std::uint32_t kCheckpointVersion = 2;
 
 /// SystemConfig from a case (threads from the run control).
 SystemConfig system_config(const DemCase& c, int threads);
@@ -107,5 +108,11 @@ struct PenetrateOptions {
 /// the stop depth). Writes force_depth.csv, summary.json and checkpoint.bin into out_dir.
 PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl& ctl,
                           const PenetrateOptions& opt = {});
+
+/// Reads and checks the checkpoint `path` against the case and layer without running (what
+/// --resume does first; also the fuzz target fuzz/checkpoint_fuzz.cpp). Throws FileError naming
+/// the file on a truncated, corrupted or other-version checkpoint, InputError on one of
+/// another case or layer.
+void verify_checkpoint(const std::filesystem::path& path, const DemCase& c, const Layer& layer);
 
 }  // namespace granpen::dem
