@@ -34,6 +34,7 @@ row circle_tresca_smooth circle smooth 0 "$tresca --displacement 0.05m --increme
 row circle_tresca_rough circle rough 0 "$tresca --displacement 0.05m --increments 25" "--phi 0deg --cohesion 1kPa --radius 1m"
 row strip_phi30_smooth strip smooth 30 "$fric --extent-r 8m --extent-z 5m --displacement 0.3m --increments 30" "--phi 30deg --surcharge 1kPa --radius 1m"
 row strip_phi30_rough strip rough 30 "$fric --extent-r 8m --extent-z 5m --displacement 0.3m --increments 30" "--phi 30deg --surcharge 1kPa --radius 1m"
+row strip_phi30_weight_smooth strip smooth 30 "$fric --unit-weight 10kN/m3 --extent-r 8m --extent-z 5m --displacement 1.2m --increments 60" "--phi 30deg --surcharge 1kPa --unit-weight 10kN/m3 --radius 1m"
 row circle_phi30_smooth circle smooth 30 "$fric --extent-r 6m --extent-z 5m --displacement 0.3m --increments 30" "--phi 30deg --surcharge 1kPa --radius 1m"
 row circle_phi30_rough circle rough 30 "$fric --extent-r 6m --extent-z 5m --displacement 0.3m --increments 30" "--phi 30deg --surcharge 1kPa --radius 1m"
 

@@ -33,7 +33,6 @@ PetscInt as_petsc(std::size_t i) { return static_cast<PetscInt>(i); }
 
 // The whole discrete problem; its address is the SNES callbacks' context.
 struct Model {
-  const PunchProblem* problem = nullptr;
   mesh::FemMesh mesh;
   Mat4 D;
   ElementInput input;
@@ -80,7 +79,6 @@ PetscErrorCode form_function(SNES snes, Vec x, Vec r, void* ctx) {
   PetscCall(VecGetArrayRead(m.full, &u));
   PetscCall(VecSet(r, 0.0));
   bool failed = false;
-  std::vector<PointState> scratch;
   for (std::size_t e = m.elem_begin; e < m.elem_end && !failed; ++e) {
     const auto d = m.dofs(e);
     m.set_coordinates(e);
@@ -129,6 +127,8 @@ PetscErrorCode form_jacobian(SNES, Vec x, Mat J, Mat, void* ctx) {
                        std::span(m.committed).subspan((e - m.elem_begin) * m.gauss, m.gauss), f,
                        &K, {});
     } catch (const ComputeError&) {
+      // An inverted element: form_function has flagged the domain error for this iterate, so
+      // SNES rejects it; any finite matrix will do here.
       K = Mat12::Identity();
     }
     // Rows of fixed dofs are identity rows: leave them out here (-1 skips a row in PETSc).
@@ -231,6 +231,36 @@ NodalFields nodal_fields(Model& m, Vec x) {
   return out;
 }
 
+// The PETSc objects of one run, destroyed on every exit path (also when a check throws).
+struct PetscObjects {
+  Vec x = nullptr, r = nullptr, saved = nullptr, last_step = nullptr;
+  Mat J = nullptr;
+  SNES snes = nullptr;
+  PetscObjects() = default;
+  PetscObjects(const PetscObjects&) = delete;
+  PetscObjects& operator=(const PetscObjects&) = delete;
+  ~PetscObjects() {
+    SNESDestroy(&snes);
+    MatDestroy(&J);
+    VecDestroy(&last_step);
+    VecDestroy(&saved);
+    VecDestroy(&r);
+    VecDestroy(&x);
+  }
+};
+
+// The model's gather scatter and vector, destroyed with it.
+struct ScatterGuard {
+  Model& m;
+  explicit ScatterGuard(Model& model) : m(model) {}
+  ScatterGuard(const ScatterGuard&) = delete;
+  ScatterGuard& operator=(const ScatterGuard&) = delete;
+  ~ScatterGuard() {
+    VecScatterDestroy(&m.to_all);
+    VecDestroy(&m.full);
+  }
+};
+
 }  // namespace
 
 void validate(const PunchProblem& p) {
@@ -260,7 +290,6 @@ PunchResult run_punch(const PunchProblem& problem,
   MPI_Comm_size(PETSC_COMM_WORLD, &size);
 
   Model m;
-  m.problem = &problem;
   m.mesh = mesh::build_fem_mesh(problem.mesh);
   m.D = elastic_matrix(problem.material.youngs_modulus, problem.material.poisson_ratio);
   m.input.symmetry = problem.symmetry;
@@ -308,11 +337,14 @@ PunchResult run_punch(const PunchProblem& problem,
   }
 
   // PETSc objects.
-  Vec x = nullptr, r = nullptr;
+  PetscObjects po;
+  Vec& x = po.x;
+  Vec& r = po.r;
   check(VecCreateMPI(PETSC_COMM_WORLD, PETSC_DECIDE, as_petsc(N), &x), "VecCreateMPI");
   check(VecDuplicate(x, &r), "VecDuplicate");
   check(VecGetOwnershipRange(x, &m.row_begin, &m.row_end), "VecGetOwnershipRange");
   check(VecScatterCreateToAll(x, &m.to_all, &m.full), "VecScatterCreateToAll");
+  const ScatterGuard scatter_guard(m);
   // Preallocation from the element connectivity.
   const auto nlocal = static_cast<std::size_t>(m.row_end - m.row_begin);
   std::vector<std::set<PetscInt>> pattern(nlocal);
@@ -325,13 +357,13 @@ PunchResult run_punch(const PunchProblem& problem,
   std::vector<PetscInt> d_nnz(nlocal, 0), o_nnz(nlocal, 0);
   for (std::size_t i = 0; i < nlocal; ++i)
     for (PetscInt c : pattern[i]) (c >= m.row_begin && c < m.row_end ? d_nnz : o_nnz)[i]++;
-  Mat J = nullptr;
+  Mat& J = po.J;
   check(MatCreateAIJ(PETSC_COMM_WORLD, as_petsc(nlocal), as_petsc(nlocal), as_petsc(N),
                      as_petsc(N), 0, d_nnz.data(), 0, o_nnz.data(), &J),
         "MatCreateAIJ");
   check(MatSetOption(J, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE), "MatSetOption");
 
-  SNES snes = nullptr;
+  SNES& snes = po.snes;
   check(SNESCreate(PETSC_COMM_WORLD, &snes), "SNESCreate");
   check(SNESSetOptionsPrefix(snes, problem.options_prefix.c_str()), "SNESSetOptionsPrefix");
   check(SNESSetType(snes, SNESNEWTONLS), "SNESSetType");
@@ -374,7 +406,8 @@ PunchResult run_punch(const PunchProblem& problem,
   const double area = problem.symmetry == Symmetry::kAxisymmetric ? std::numbers::pi * a * a : a;
 
   check(VecSet(x, 0.0), "VecSet");
-  Vec saved = nullptr, last_step = nullptr;
+  Vec& saved = po.saved;
+  Vec& last_step = po.last_step;
   check(VecDuplicate(x, &saved), "VecDuplicate");
   check(VecDuplicate(x, &last_step), "VecDuplicate");
   check(VecSet(last_step, 0.0), "VecSet");
@@ -459,14 +492,6 @@ PunchResult run_punch(const PunchProblem& problem,
     }
   }
   result.fields = nodal_fields(m, x);
-  VecScatterDestroy(&m.to_all);
-  VecDestroy(&m.full);
-  VecDestroy(&saved);
-  VecDestroy(&last_step);
-  VecDestroy(&x);
-  VecDestroy(&r);
-  MatDestroy(&J);
-  SNESDestroy(&snes);
   result.failure = failure;
   result.limit_force = result.curve.back().force;
   result.limit_pressure = result.curve.back().pressure;
