@@ -19,6 +19,18 @@ constexpr int history_size(TwistingModel m) { return m == TwistingModel::kNone ?
 inline constexpr int kTangentialHistory = 3;
 inline constexpr int kBondHistory = 1;
 
+/// The history record layout that ContactModel::from_spec builds for one sub-model choice, as
+/// compile-time constants for the contact kernels: tangential spring, then rolling, twisting
+/// (both also kept for walls), then the bond.
+template <RollingModel R, bool Twist, bool Bond>
+struct HistoryLayout {
+  static constexpr int kOffRolling = kTangentialHistory;
+  static constexpr int kOffTwisting = kOffRolling + history_size(R);
+  static constexpr int kWallStride = kOffTwisting + (Twist ? history_size(TwistingModel::kJiang) : 0);
+  static constexpr int kOffBond = kWallStride;
+  static constexpr int kStride = kWallStride + (Bond ? kBondHistory : 0);
+};
+
 struct ContactModel {
   ElasticPair elastic;
   double xi = 0.0;            // damping parameter from e

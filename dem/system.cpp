@@ -159,6 +159,7 @@ void System::rebuild() {
     nbr_start_.assign(1, 0);
     nbr_j_.clear();
     hist_.clear();
+    pair_c_.clear();
     return;
   }
   // ---- cell grid -----------------------------------------------------------------------
@@ -306,6 +307,25 @@ void System::rebuild() {
     }
   hist_.swap(h);
   x0_ = p_.x; y0_ = p_.y; z0_ = p_.z;
+  fill_pair_constants();
+}
+
+void System::fill_pair_constants() {
+  pair_c_.resize(nbr_j_.size());
+  const std::size_t n = p_.size();
+  const double* rad = p_.radius.data();
+  const double* mass = p_.mass.data();
+#pragma omp parallel for num_threads(cfg_.threads) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ri = rad[i], mi = mass[i];
+    const double ii = (kInertiaFactor + 1.0) * mi * ri * ri;  // I + m r^2 of a solid sphere
+    for (std::uint32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k) {
+      const std::uint32_t j = nbr_j_[k];
+      const double rj = rad[j], mj = mass[j];
+      const double ij = (kInertiaFactor + 1.0) * mj * rj * rj;
+      pair_c_[k] = {ri * rj / (ri + rj), mi * mj / (mi + mj), ii * ij / (ii + ij)};
+    }
+  }
 }
 
 template <RollingModel R, bool Twist, bool Bond>
@@ -313,7 +333,10 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
   // Runs inside the step's parallel region (orphaned work-sharing loop).
   const std::size_t n = p_.size();
   const double lx = cfg_.width_x, ly = cfg_.width_y, dt = cfg_.timestep;
-  const auto stride = static_cast<std::size_t>(model_.stride);
+  // The history layout of ContactModel::from_spec as compile-time constants (checked against the
+  // model in force_pass): fixed-length stores and offsets instead of a memset call per pair.
+  using Layout = HistoryLayout<R, Twist, Bond>;
+  constexpr std::size_t stride = Layout::kStride;
   const ContactModel& m = model_;
   const double* __restrict px = p_.x.data(); const double* __restrict py = p_.y.data();
   const double* __restrict pz = p_.z.data();
@@ -321,7 +344,8 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
   const double* __restrict vz = p_.vz.data();
   const double* __restrict wx = p_.wx.data(); const double* __restrict wy = p_.wy.data();
   const double* __restrict wz = p_.wz.data();
-  const double* __restrict rad = p_.radius.data(); const double* __restrict mass = p_.mass.data();
+  const double* __restrict rad = p_.radius.data();
+  const PairConstants* __restrict pc = pair_c_.data();
   const std::uint32_t* __restrict start = nbr_start_.data();
   const std::uint32_t* __restrict nj = nbr_j_.data();
   double* __restrict hist = hist_.data();
@@ -333,8 +357,7 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
       const Vec3 xi{px[i], py[i], pz[i]};
       const Vec3 vi{vx[i], vy[i], vz[i]};
       const Vec3 wi{wx[i], wy[i], wz[i]};
-      const double ri = rad[i], mi = mass[i];
-      [[maybe_unused]] const double ii = (kInertiaFactor + 1.0) * mi * ri * ri;  // epsd3: I + m r^2
+      const double ri = rad[i];
       Vec3 fi, ti;
       for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
         const std::uint32_t j = nj[k];
@@ -346,13 +369,13 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
         if (rsq >= rsum * rsum) {
           // Out of contact: springs relax; only a bridge may still pull (Eq. 6). (Testing
           // before storing costs more instructions than the stores: measured with callgrind.)
-          for (int s = 0; s < m.wall_stride; ++s) h[s] = 0.0;
+          for (int s = 0; s < Layout::kWallStride; ++s) h[s] = 0.0;
           if constexpr (Bond) {
-            if (h[m.off_bond] != 0.0) {
+            if (h[Layout::kOffBond] != 0.0) {
               const double r = std::sqrt(rsq);
               const Vec3 nrm = d * (1.0 / r);
               const double vn = dot(vi - Vec3{vx[j], vy[j], vz[j]}, nrm);
-              const double fb = bond_force(m.bond, rsum, r - rsum, vn, h[m.off_bond]);
+              const double fb = bond_force(m.bond, rsum, r - rsum, vn, h[Layout::kOffBond]);
               if (fb > 0.0) {
                 const Vec3 fc = nrm * (-fb);
                 fi += fc;
@@ -368,9 +391,9 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
         const Vec3 nrm = d * (1.0 / r);
         const double delta = rsum - r;
         if (delta > max_ov * std::min(ri, rj)) bad = std::min(bad, static_cast<std::size_t>(i));
-        const double mj = mass[j];
-        const double r_eff = ri * rj / rsum;
-        const double m_eff = mi * mj / (mi + mj);
+        const PairConstants& pk = pc[k];
+        const double r_eff = pk.r_eff;
+        const double m_eff = pk.m_eff;
         const HertzCoefficients c = hertz_coefficients(m.elastic, m.xi, r_eff, m_eff, delta);
         const Vec3 vj{vx[j], vy[j], vz[j]};
         const Vec3 wj{wx[j], wy[j], wz[j]};
@@ -391,16 +414,14 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
           const double ws = dot(wrel, nrm);
           if constexpr (R != RollingModel::kNone) {
             const Vec3 wr = wrel - nrm * ws;
-            double* hr = h + m.off_rolling;
+            double* hr = h + Layout::kOffRolling;
             Vec3 th{hr[0], hr[1], hr[2]};
             bool lim = false;
             Vec3 mr;
             if constexpr (R == RollingModel::kJiang) {
               mr = jiang_rolling_torque(th, wr, nrm, m.chi, r_eff, c.kn, c.gn, fn, dt, lim);
             } else {
-              const double ij = (kInertiaFactor + 1.0) * mj * rj * rj;
-              mr = epsd3_rolling_torque(th, wr, nrm, m.epsd3, r_eff, c.kn, ii * ij / (ii + ij), fn,
-                                        dt, lim);
+              mr = epsd3_rolling_torque(th, wr, nrm, m.epsd3, r_eff, c.kn, pk.i_eff, fn, dt, lim);
             }
             hr[0] = th.x; hr[1] = th.y; hr[2] = th.z;
             tq_i += mr;
@@ -408,14 +429,14 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
           }
           if constexpr (Twist) {
             bool lim = false;
-            const double ms = jiang_twisting_torque(h[m.off_twisting], ws, m.chi, r_eff, c.kt, c.gt,
+            const double ms = jiang_twisting_torque(h[Layout::kOffTwisting], ws, m.chi, r_eff, c.kt, c.gt,
                                                     m.mu_pp, fn, dt, lim);
             tq_i += nrm * ms;
             tq_j -= nrm * ms;
           }
         }
         if constexpr (Bond) {
-          const double fb = bond_force(m.bond, rsum, -delta, vn, h[m.off_bond]);
+          const double fb = bond_force(m.bond, rsum, -delta, vn, h[Layout::kOffBond]);
           force -= nrm * fb;
         }
         fi += force;
@@ -438,7 +459,8 @@ void System::wall_rows(std::size_t t, std::size_t& bad, std::size_t& bad_speed) 
   const std::size_t n = p_.size();
   const double dt = cfg_.timestep, g = cfg_.gravity;
   const ContactModel& m = model_;
-  const auto ws = static_cast<std::size_t>(m.wall_stride);
+  using Layout = HistoryLayout<R, Twist, false>;  // wall records carry no bond
+  constexpr auto ws = static_cast<std::size_t>(Layout::kWallStride);
   const bool have_cone = cone_.has_value();
   const ConeState cone = have_cone ? *cone_ : ConeState{};
   const double cone_top = cone.tip.z + cone.geometry.top();
@@ -469,7 +491,7 @@ void System::wall_rows(std::size_t t, std::size_t& bad, std::size_t& bad_speed) 
     const double wsn = dot(wi, nrm);
     if constexpr (R != RollingModel::kNone) {
       const Vec3 wr = wi - nrm * wsn;
-      double* hr = h + m.off_rolling;
+      double* hr = h + Layout::kOffRolling;
       Vec3 th{hr[0], hr[1], hr[2]};
       bool lim = false;
       Vec3 mr;
@@ -484,7 +506,7 @@ void System::wall_rows(std::size_t t, std::size_t& bad, std::size_t& bad_speed) 
     }
     if constexpr (Twist) {
       bool lim = false;
-      torque += nrm * jiang_twisting_torque(h[m.off_twisting], wsn, m.chi, ri, c.kt, c.gt, mu, fn,
+      torque += nrm * jiang_twisting_torque(h[Layout::kOffTwisting], wsn, m.chi, ri, c.kt, c.gt, mu, fn,
                                             dt, lim);
     }
   };
@@ -579,6 +601,12 @@ void System::force_pass() {
   // One parallel region: pair forces into per-thread buffers, barrier, then per particle the
   // buffer sum, gravity, walls, cone and (Kick) the second half kick of velocity Verlet.
   const std::size_t n = p_.size();
+  using Layout = HistoryLayout<R, Twist, Bond>;
+  if (model_.stride != Layout::kStride || model_.wall_stride != Layout::kWallStride ||
+      (R != RollingModel::kNone && model_.off_rolling != Layout::kOffRolling) ||
+      (Twist && model_.off_twisting != Layout::kOffTwisting) || (Bond && model_.off_bond != Layout::kOffBond))
+    throw ComputeError("contact history layout of the model (stride " + std::to_string(model_.stride) +
+                       ") differs from the kernel's (" + std::to_string(Layout::kStride) + ")");
   const auto nt = static_cast<std::size_t>(cfg_.threads);
   if (thread_buf_.size() != nt) thread_buf_.resize(nt);
   for (auto& b : thread_buf_)
@@ -703,6 +731,7 @@ std::size_t System::memory_bytes() const {
     b += v->capacity() * sizeof(double);
   b += p_.id.capacity() * sizeof(std::int64_t);
   b += (nbr_start_.capacity() + nbr_j_.capacity()) * sizeof(std::uint32_t);
+  b += pair_c_.capacity() * sizeof(PairConstants);
   for (const auto& t : thread_buf_) b += t.capacity() * sizeof(double);
   return b;
 }
@@ -778,6 +807,9 @@ void System::deserialize(const std::string& in, std::size_t& pos) {
   get_vec(in, pos, nbr_j_);
   if (get<std::uint8_t>(in, pos) != 0) cone_ = get<ConeState>(in, pos);
   else cone_.reset();
+  if (nbr_start_.size() != p_.size() + 1 || (nbr_start_.empty() ? 0 : nbr_start_.back()) != nbr_j_.size())
+    throw FileError("checkpoint neighbour list does not match its particle count");
+  fill_pair_constants();
   // Every per-particle array has one entry per particle and the neighbour list is a valid CSR
   // over them: a checkpoint that says otherwise is refused before a step indexes out of range.
   const std::size_t n = p_.size();

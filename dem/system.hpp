@@ -113,6 +113,7 @@ class System {
   void rebuild();
   [[nodiscard]] bool needs_rebuild() const;
   [[nodiscard]] double cutoff(double ri, double rj) const;
+  void fill_pair_constants();
   void diverged(std::size_t i, const std::string& what) const;
 
   SystemConfig cfg_;
@@ -129,6 +130,14 @@ class System {
   std::vector<std::uint32_t> nbr_start_;
   std::vector<std::uint32_t> nbr_j_;
   std::vector<double> hist_;
+  // Constants of each listed pair (same order as nbr_j_), filled at every rebuild and after
+  // deserialize: the kernel then needs no division for them. Derived data, not serialized.
+  struct PairConstants {
+    double r_eff;  // r_i r_j / (r_i + r_j)
+    double m_eff;  // m_i m_j / (m_i + m_j)
+    double i_eff;  // epsd3 rolling inertia: 1 / (1/(I_i + m_i r_i^2) + 1/(I_j + m_j r_j^2))
+  };
+  std::vector<PairConstants> pair_c_;
   // Wall histories: one record per particle for the floor and for the cone.
   std::vector<double> floor_hist_, cone_hist_;
   // Every thread's pair pass writes thread_buf_[t] (zeroed again by the wall pass that sums it).
