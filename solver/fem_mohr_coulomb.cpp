@@ -157,7 +157,7 @@ ReturnResult return_map(const MohrCoulomb& m, const Vec4& trial) {
   return out;
 }
 
-Mat4 return_map_derivative(const MohrCoulomb& m, const Vec4& trial) {
+Mat4 return_map_derivative_numerical(const MohrCoulomb& m, const Vec4& trial) {
   const double scale = std::max({trial.cwiseAbs().maxCoeff(), m.cohesion, 1.0});
   const double h = kDifferenceStep * scale;
   Mat4 J;
@@ -168,6 +168,68 @@ Mat4 return_map_derivative(const MohrCoulomb& m, const Vec4& trial) {
     J.col(j) = (return_map(m, plus).stress - return_map(m, minus).stress) / (2.0 * h);
   }
   return J;
+}
+
+}  // namespace granpen::fem
+
+namespace granpen::fem {
+
+Mat4 return_map_derivative(const MohrCoulomb& m, const Vec4& trial) {
+  const ReturnResult r = return_map(m, trial);
+  if (r.region == ReturnRegion::kElastic) return Mat4::Identity();
+  const Principal p = decompose(trial);
+  const double sp = std::sin(m.phi), sd = std::sin(m.psi);
+  const Vec3 na(1.0 + sp, 0.0, -(1.0 - sp)), ga(1.0 + sd, 0.0, -(1.0 - sd));
+  const Vec3 nb(0.0, 1.0 + sp, -(1.0 - sp)), gb(0.0, 1.0 + sd, -(1.0 - sd));
+  const Vec3 nc(1.0 + sp, -(1.0 - sp), 0.0), gc(1.0 + sd, -(1.0 - sd), 0.0);
+  const Mat3 D = principal_elasticity(m);
+  // Projection in sorted principal space.
+  Mat3 P = Mat3::Zero();
+  if (r.region == ReturnRegion::kPlane) {
+    P = Mat3::Identity() - (D * ga) * na.transpose() / na.dot(D * ga);
+  } else if (r.region != ReturnRegion::kApex) {
+    const bool upper = r.region == ReturnRegion::kEdgeUpper;
+    Eigen::Matrix<double, 3, 2> N, G;
+    N << na, (upper ? nb : nc);
+    G << ga, (upper ? gb : gc);
+    const Eigen::Matrix<double, 3, 2> DG = D * G;
+    const Eigen::Matrix2d A = N.transpose() * DG;
+    P = Mat3::Identity() - DG * A.partialPivLu().solve(N.transpose());
+  }
+  // To slot order (0: in-plane major a, 1: in-plane minor b, 2: tt).
+  Mat3 Q = Mat3::Zero();
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = 0; j < 3; ++j)
+      Q(p.slot[i], p.slot[j]) = P(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+  std::array<double, 3> trial_slot{};
+  for (std::size_t i = 0; i < 3; ++i)
+    trial_slot[static_cast<std::size_t>(p.slot[i])] = p.value(static_cast<Eigen::Index>(i));
+  const double gap = trial_slot[0] - trial_slot[1];
+  // The returned in-plane principal values in the trial's order (the return keeps the order;
+  // at the apex both are equal).
+  const Vec4 back = r.stress;
+  const double centre = 0.5 * (back(0) + back(1));
+  const double radius = std::hypot(0.5 * (back(0) - back(1)), back(3));
+  const double sa = centre + radius, sb = centre - radius;
+  const double ratio = std::abs(gap) > kOrderTolerance * std::max(std::abs(trial_slot[0]), 1.0)
+                           ? (sa - sb) / gap
+                           : Q(0, 0) - Q(0, 1);
+  Mat4 Jp = Mat4::Zero();
+  Jp.topLeftCorner<3, 3>() = Q;
+  Jp(3, 3) = ratio;
+  // Rotation of stress-like vectors (rr, zz, tt, rz) into the trial's principal frame.
+  const double c = std::cos(p.angle), s = std::sin(p.angle);
+  Mat4 R = Mat4::Zero();
+  R << c * c, s * s, 0.0, 2.0 * c * s,  //
+      s * s, c * c, 0.0, -2.0 * c * s,  //
+      0.0, 0.0, 1.0, 0.0,               //
+      -c * s, c * s, 0.0, c * c - s * s;
+  Mat4 Rinv = Mat4::Zero();
+  Rinv << c * c, s * s, 0.0, -2.0 * c * s,  //
+      s * s, c * c, 0.0, 2.0 * c * s,       //
+      0.0, 0.0, 1.0, 0.0,                   //
+      c * s, -c * s, 0.0, c * c - s * s;
+  return Rinv * Jp * R;
 }
 
 }  // namespace granpen::fem

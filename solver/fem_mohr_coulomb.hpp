@@ -46,8 +46,14 @@ struct ReturnResult {
 /// The return map of an elastic trial stress.
 ReturnResult return_map(const MohrCoulomb& m, const Vec4& trial);
 
-/// d(stress)/d(trial stress) of `return_map` at `trial`, by central differences of the map
-/// (scaled to the trial stress); the consistent tangent is this times the elastic matrix.
+/// d(stress)/d(trial stress) of `return_map` at `trial` in closed form: the principal-space
+/// projection of the active region (plane: I - D g n^T / (n . D g); edge: the same with the two
+/// active surfaces; apex: 0) plus the rotation of the in-plane principal directions, whose
+/// shear component scales by (s_a - s_b) / (s_a,trial - s_b,trial). The consistent tangent is
+/// this times the elastic matrix. de Souza Neto et al. (2008), sections 8.1.2 and 8.2.
 Mat4 return_map_derivative(const MohrCoulomb& m, const Vec4& trial);
+
+/// The same derivative by central differences of the map (relative step 1e-7): a check.
+Mat4 return_map_derivative_numerical(const MohrCoulomb& m, const Vec4& trial);
 
 }  // namespace granpen::fem

@@ -481,10 +481,14 @@ PunchResult run_punch(const PunchProblem& problem,
     rec.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     result.newton_iterations += rec.newton_iterations;
     const double previous = result.curve.back().force;
+    const double previous_settled = result.curve.back().displacement;
     record(rec, force, plastic);
     if (cuts == 0 && rec.newton_iterations <= kEasyNewton) step = std::min(nominal, 2.0 * step);
+    // Plateau: the force rises by less than plateau_tolerance of itself per nominal increment
+    // (a slope criterion, so that halved increments do not fake a plateau).
+    const double fraction = rec.displacement > 0.0 ? (settled - previous_settled) / nominal : 1.0;
     const bool rise_small =
-        std::abs(force - previous) <= problem.plateau_tolerance * std::abs(force);
+        std::abs(force - previous) <= problem.plateau_tolerance * std::abs(force) * fraction;
     flat = rise_small && plastic > 0 ? flat + 1 : 0;
     if (flat >= problem.plateau_increments) {
       result.plateau = true;

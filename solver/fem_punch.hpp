@@ -28,7 +28,7 @@ struct PunchProblem {
   int increments = 20;         // nominal number of equal increments
   int quadrature = 6;          // Gauss points per element: 3 or 6
   int max_cuts = 8;            // halvings of a failed increment before giving up
-  double plateau_tolerance = 1e-3;  // relative rise per increment that counts as a plateau
+  double plateau_tolerance = 1e-3;  // relative force rise per nominal increment: a plateau
   int plateau_increments = 2;       // consecutive such increments that end the run
   std::string options_prefix = "fem_";
 };

@@ -144,6 +144,29 @@ TEST(FemMohrCoulomb, TangentOfThePlaneReturnIsTheClosedForm) {
     for (int j = 0; j < 3; ++j) EXPECT_NEAR(J(slot[i], slot[j]), P(i, j), 1e-6) << i << j;
 }
 
+// The closed-form derivative (projection + rotation of the principal directions) against
+// central differences of the return map, over random trials that reach every region.
+TEST(FemMohrCoulomb, ClosedFormTangentMatchesNumericalDerivative) {
+  std::size_t seed = 12345;
+  auto uniform = [&seed]() {  // a small LCG: the test must not depend on the library's RNG
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(seed >> 11) / 9007199254740992.0;
+  };
+  int regions[5] = {0, 0, 0, 0, 0};
+  for (const MohrCoulomb& m : {MohrCoulomb{kE, kNu, 1e3, 0.0, 0.0},
+                               MohrCoulomb{kE, kNu, 500.0, 30.0 * kDeg, 30.0 * kDeg},
+                               MohrCoulomb{kE, kNu, 100.0, 30.0 * kDeg, 0.0}})
+    for (int k = 0; k < 200; ++k) {
+      const Vec4 t = stress(1e4 * (uniform() - 0.7), 1e4 * (uniform() - 0.7),
+                            1e4 * (uniform() - 0.7), 4e3 * (uniform() - 0.5));
+      const ReturnResult r = return_map(m, t);
+      ++regions[static_cast<int>(r.region)];
+      const Mat4 A = return_map_derivative(m, t), F = return_map_derivative_numerical(m, t);
+      EXPECT_LT((A - F).norm(), 1e-6 * std::max(F.norm(), 1.0)) << region_name(r.region);
+    }
+  for (int i = 0; i < 5; ++i) EXPECT_GT(regions[i], 0) << region_name(static_cast<ReturnRegion>(i));
+}
+
 TEST(FemMohrCoulomb, InPlaneRotationCommutesWithTheReturn) {
   const MohrCoulomb m{kE, kNu, 200.0, 25.0 * kDeg, 25.0 * kDeg};
   const Vec4 t = stress(-1e3, -10e3, -4e3, 0.0);
