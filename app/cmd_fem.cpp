@@ -3,6 +3,7 @@
 // with PETSc (SNES Newton + line search; options under the prefix -fem_); progress per increment,
 // the load-displacement CSV, a VTU of displacement, stress and plastic strain, a JSON summary.
 // Runs under `mpirun -np N granpen fem ...` too: rank 0 prints and writes.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -219,9 +220,12 @@ int run(FemOptions o) {
   js["limit_force_N"] = res.limit_force;
   js["limit_criterion"] =
       "pressure at the last increment; plateau = " + std::to_string(problem.plateau_increments) +
-      " consecutive increments each raising the force by less than " +
-      std::to_string(problem.plateau_tolerance) + " of it";
+      " consecutive increments in which the force rises by less than " +
+      std::to_string(problem.plateau_tolerance) + " of itself per nominal increment";
   js["plateau"] = res.plateau;
+  double peak = 0.0;
+  for (const auto& r : res.curve) peak = std::max(peak, r.pressure);
+  js["peak_pressure_Pa"] = peak;
   if (c > 0.0) js["N_c_equivalent"] = (res.limit_pressure - q) / c;
   if (q > 0.0 && c == 0.0) js["N_q_equivalent"] = res.limit_pressure / q;
   js["increments"] = res.curve.size() - 1;
@@ -296,7 +300,7 @@ const Registration reg{"fem", 35, [](CLI::App& parent) -> Runner {
   add_quantity(sub, "--displacement", o->settlement, kSettlement);
   sub->add_option("--increments", o->increments, "nominal number of equal increments (20)");
   sub->add_option("--quadrature", o->quadrature, "Gauss points per element: 3 or 6 (6)");
-  sub->add_option("--plateau-tolerance", o->plateau, "relative rise per increment that ends the run (1e-3)");
+  sub->add_option("--plateau-tolerance", o->plateau, "relative force rise per nominal increment counted as a plateau (1e-3)");
   sub->add_option("--csv", o->out_csv, "load-displacement CSV");
   sub->add_option("--vtu", o->out_vtu, "VTU of displacement, stress and plastic strain");
   sub->add_option("--json", o->json, "JSON summary");
