@@ -47,7 +47,9 @@ PY
 run_liggghts() {  # ranks
   local np=$1
   # the shared folder ships layer.dump but not the LIGGGHTS restart: rebuild it once
-  # (pack + relax, ~3 min on 2 idle cores; bit-identical to the shared layer.dump)
+  # (pack + relax, ~3 min on 2 idle cores, but the pack alone took > 22 min at load 8-9 on
+  # the shared machine; bit-identical to the shared layer.dump). $WORK/lig/out/layer.restart
+  # is kept, so later runs of this script skip it.
   if [ ! -f "$WORK/lig/out/layer.restart" ]; then
     (cd "$WORK/lig" && ./run.sh stl pack relax > out/rebuild.screen 2>&1)
   fi
