@@ -807,9 +807,6 @@ void System::deserialize(const std::string& in, std::size_t& pos) {
   get_vec(in, pos, nbr_j_);
   if (get<std::uint8_t>(in, pos) != 0) cone_ = get<ConeState>(in, pos);
   else cone_.reset();
-  if (nbr_start_.size() != p_.size() + 1 || (nbr_start_.empty() ? 0 : nbr_start_.back()) != nbr_j_.size())
-    throw FileError("checkpoint neighbour list does not match its particle count");
-  fill_pair_constants();
   // Every per-particle array has one entry per particle and the neighbour list is a valid CSR
   // over them: a checkpoint that says otherwise is refused before a step indexes out of range.
   const std::size_t n = p_.size();
@@ -830,6 +827,7 @@ void System::deserialize(const std::string& in, std::size_t& pos) {
   if (hist_.size() != nbr_j_.size() * static_cast<std::size_t>(model_.stride) ||
       floor_hist_.size() != p_.size() * static_cast<std::size_t>(model_.wall_stride))
     throw FileError("checkpoint was written with another contact model (history layout differs)");
+  fill_pair_constants();  // derived data, after the checks above (it indexes the list)
 }
 
 }  // namespace granpen::dem
