@@ -311,7 +311,8 @@ void System::rebuild() {
 }
 
 void System::fill_pair_constants() {
-  pair_c_.resize(nbr_j_.size());
+  // a fresh vector, not resize(): growing by resize() doubles the capacity (memory per grain)
+  std::vector<PairConstants> out(nbr_j_.size());
   const std::size_t n = p_.size();
   const double* rad = p_.radius.data();
   const double* mass = p_.mass.data();
@@ -323,9 +324,10 @@ void System::fill_pair_constants() {
       const std::uint32_t j = nbr_j_[k];
       const double rj = rad[j], mj = mass[j];
       const double ij = (kInertiaFactor + 1.0) * mj * rj * rj;
-      pair_c_[k] = {ri * rj / (ri + rj), mi * mj / (mi + mj), ii * ij / (ii + ij)};
+      out[k] = {ri * rj / (ri + rj), mi * mj / (mi + mj), ii * ij / (ii + ij)};
     }
   }
+  pair_c_.swap(out);
 }
 
 template <RollingModel R, bool Twist, bool Bond>
