@@ -1,4 +1,5 @@
 // `granpen model`: the WG-MALT closed form for one cone and layer.
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -32,6 +33,9 @@ int run(const ModelOptions& o) {
   job.cone = o.layer.cone();
   job.layer = o.layer.layer(job.material, true);
   job.layer.cohesion = o.cohesion.value_or(0.0);
+  if (!std::isfinite(job.cone.radius / std::tan(job.cone.half_angle)))
+    throw InputError("radius R = " + format_number(job.cone.radius) +
+                     " m is too large: the burial depth R / tan(Theta) overflows");
   job.depth_max = o.depth_max.value_or(wgmalt::burial_depth(job.cone));
   job.points = static_cast<std::size_t>(o.points);
   job.printed_rows = kPrintedRows;

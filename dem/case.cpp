@@ -315,6 +315,16 @@ DemCase parse_case(std::string_view text, const std::string& source,
       throw InputError(source + ": box width " + format_number(w * 1e3) +
                        " mm must be at least 4.5 largest diameters (" +
                        format_number(4.5 * p.max_diameter() * 1e3) + " mm)");
+  // The neighbour grid has about one cell per largest diameter: a box of 1e308 m (each length
+  // in range on its own) would ask for more cells than memory holds. 1e9 cells ~ 1e9 grains.
+  constexpr double kMaxGridCells = 1e9;
+  const double cells = (b.width_x / p.max_diameter()) * (b.width_y / p.max_diameter()) *
+                       (b.height / p.max_diameter());
+  if (!(cells <= kMaxGridCells))
+    throw InputError(source + ": box width_x x width_y x height = " + format_number(b.width_x) +
+                     " x " + format_number(b.width_y) + " x " + format_number(b.height) +
+                     " m is too large: " + format_number(cells) +
+                     " grain-sized cells (at most 1e+09)");
 
   // [cone]
   const TomlReader ro = r.section("cone");

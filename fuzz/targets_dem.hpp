@@ -6,7 +6,13 @@
 
 #include "dem/case.hpp"
 #include "dem/layer.hpp"
+#include "dem/workflow.hpp"
 #include "fuzz/targets.hpp"
+
+// fuzz/data: set by fuzz/CMakeLists.txt; the regression tests find it from the source folder.
+#ifndef GRANPEN_FUZZ_DATA_DIR
+#define GRANPEN_FUZZ_DATA_DIR GRANPEN_SOURCE_DIR "/fuzz/data"
+#endif
 
 namespace granpen::fuzz {
 
@@ -22,6 +28,26 @@ inline void dump_one(const std::string& bytes) {
   expect_granpen_errors_only([&] {
     const dem::Layer layer = dem::read_dump(path);
     (void)dem::particles_from_layer(layer, 2500.0);
+  });
+}
+
+/// A penetration checkpoint of fuzz/data/case20.toml on fuzz/data/layer20.dump: the bytes as
+/// the resume reads a file (header, version, checksum, fingerprint, state), and the same bytes
+/// straight into System::deserialize (the state layout behind the checksum, which random
+/// mutations would otherwise never reach), followed by a few steps of the restored state.
+inline void checkpoint_one(const std::string& bytes) {
+  static const std::filesystem::path data = std::filesystem::path(GRANPEN_FUZZ_DATA_DIR);
+  static const dem::DemCase c = dem::load_case(data / "case20.toml");
+  static const dem::Layer layer = dem::read_dump(data / "layer20.dump");
+  static const std::filesystem::path path = scratch_file("checkpoint");
+  write_bytes(path, bytes);
+  expect_granpen_errors_only([&] { dem::verify_checkpoint(path, c, layer); });
+  expect_granpen_errors_only([&] {
+    dem::System sys(dem::system_config(c, 1), dem::material_model(c),
+                    dem::particles_from_layer(layer, c.particles.density));
+    std::size_t pos = 0;
+    sys.deserialize(bytes, pos);
+    for (int k = 0; k < 3; ++k) sys.step();
   });
 }
 

@@ -1,0 +1,71 @@
+// Replays every kept fuzz input through the code the fuzz target runs (fuzz/targets*.hpp):
+// the seed corpora fuzz/corpus/<target>/ and the inputs that once crashed or hung a parser,
+// fuzz/crashes/<target>/ (docs/reliability.md lists them and their fixes). Each must be
+// answered by a granpen error or a result: an escaping std:: exception fails the test, a crash
+// or a sanitizer report (in the ASan + UBSan build of .ci/run) kills it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "fuzz/targets.hpp"
+#include "fuzz/targets_compare.hpp"
+#include "fuzz/targets_dem.hpp"
+
+namespace granpen::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::map<std::string, std::function<void(const std::string&)>>& targets() {
+  static const std::map<std::string, std::function<void(const std::string&)>> t = {
+      {"toml_reader", fuzz::toml_reader_one}, {"material", fuzz::material_one},
+      {"csv", fuzz::csv_one},                 {"dem_case", fuzz::dem_case_one},
+      {"dump", fuzz::dump_one},               {"study", fuzz::study_one},
+      {"force_csv", fuzz::force_csv_one},     {"checkpoint", fuzz::checkpoint_one},
+  };
+  return t;
+}
+
+std::vector<fs::path> inputs(const std::string& kind, const std::string& target) {
+  std::vector<fs::path> files;
+  const fs::path dir = fs::path(GRANPEN_SOURCE_DIR) / "fuzz" / kind / target;
+  if (fs::is_directory(dir))
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.is_regular_file()) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string bytes_of(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class FuzzReplay : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(FuzzReplay, CorpusAndKeptCrashesAreAnsweredCleanly) {
+  const auto& run = targets().at(GetParam());
+  const auto corpus = inputs("corpus", GetParam());
+  EXPECT_FALSE(corpus.empty()) << "no seed corpus for " << GetParam();
+  for (const auto& kind : {"corpus", "crashes"})
+    for (const auto& f : inputs(kind, GetParam())) {
+      SCOPED_TRACE(f.string());
+      EXPECT_NO_THROW(run(bytes_of(f)));
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Targets, FuzzReplay,
+                         ::testing::Values("toml_reader", "material", "csv", "dem_case", "dump",
+                                           "study", "force_csv", "checkpoint"));
+
+}  // namespace
+}  // namespace granpen::test
