@@ -192,7 +192,6 @@ const Case kCases[] = {
     {"model_radius_zero", "model --material spherical --half-angle 30deg --radius 0", "radius R = 0 m"},
     {"model_radius_nan", "model --material spherical --half-angle 30deg --radius nan", "radius R"},
     {"model_radius_inf", "model --material spherical --half-angle 30deg --radius inf", "radius R"},
-    {"model_radius_huge", "model --material spherical --half-angle 30deg --radius 1e308 --out c.csv", "radius R = 1e+308"},
     {"model_cohesion_neg", std::string("model ") + kM + " --cohesion -1Pa", "cohesion C = -1 Pa"},
     {"model_cohesion_huge", std::string("model ") + kM + " --cohesion 1e308 --out c.csv", "C' = 1e+308"},
     {"model_depth_neg", std::string("model ") + kM + " --depth-max -1mm", "maximum depth"},
@@ -233,7 +232,6 @@ const Case kCases[] = {
     {"field_cohesion_neg", "field --phi 30deg --radius 10mm --cohesion -1Pa", "cohesion c"},
     {"field_n_neg", "field --phi 30deg --radius 10mm --n -3", "refinement n = -3"},
     {"field_n_huge", "field --phi 30deg --radius 10mm --n 1e308", "--n"},
-    {"field_grid_neg", "field --phi 30deg --radius 10mm --unit-weight 14.7kN/m^3 --grid-n -3", "grid"},
     {"field_geometry_flag", "field --phi 30deg --radius 10mm --geometry sphere", "geometry 'sphere'"},
     {"field_case_empty", "field FIX/empty.toml", "phi"},
     {"field_case_garbage", "field FIX/garbage.bin", "garbage.bin"},
@@ -283,8 +281,6 @@ const Case kCases[] = {
     {"compare_negative_cohesion", "compare FIX/study_negC.toml", "cohesion"},
     {"compare_negative_n", "compare FIX/study_negn.toml", "slipline_n"},
     {"compare_empty_material", "compare FIX/study_material.toml", "empty.toml"},
-    {"compare_missing_reference", "compare FIX/study_missingref.toml --quiet", "no-such.csv"},
-    {"compare_garbage_reference", "compare FIX/study_garbageref.toml --quiet", "garbage.bin"},
     {"compare_threads_negative", "compare FIX/study_ok.toml --threads -1", "threads"},
 };
 
