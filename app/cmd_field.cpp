@@ -31,6 +31,7 @@ constexpr double kRightAngle = 90.0 * kDegree;
 constexpr long long kDefaultN = 200;
 constexpr long long kMaxN = 20000;
 constexpr long long kDefaultGridN = 101;
+constexpr long long kMaxGridN = 4000;
 // Surface positions eta = r/R at which --frozen-net compares ln A of the step-by-step (A6)
 // integration with the closed form.
 constexpr int kFrozenEtaPoints = 11;
@@ -128,6 +129,9 @@ slipline::Problem build_problem(const FieldOptions& o) {
   require_in_range("refinement n", static_cast<double>(n),
                    Range::closed(2.0, static_cast<double>(kMaxN)));
   p.n = static_cast<std::size_t>(n);
+  // Checked here, not only when --out-grid is given, so a bad value never passes silently.
+  require_in_range("grid points across r", static_cast<double>(o.grid_n),
+                   Range::closed(2.0, static_cast<double>(kMaxGridN)));
   p.axisymmetric_terms = !o.planar;
   if (p.geometry == slipline::Geometry::kCone) {
     if (!o.half_angle) throw InputError("a cone needs --half-angle (e.g. 45deg)");
@@ -293,8 +297,6 @@ int run(FieldOptions o) {
     const auto fields = slipline::node_fields(sol);
     if (!o.out_vtu.empty()) write_file_atomic(o.out_vtu, mesh::to_vtu(tri.mesh(), fields));
     if (!o.out_grid.empty()) {
-      require_in_range("grid points across r", static_cast<double>(o.grid_n),
-                       Range::closed(2.0, 4000.0));
       const mesh::Grid grid = slipline::covering_grid(sol, static_cast<std::size_t>(o.grid_n));
       std::vector<std::vector<double>> values;
       for (const auto& f : fields) values.push_back(f.values);

@@ -46,9 +46,14 @@ double column_factor(const std::string& header, const std::string& flag_unit, Di
                      const char* what) {
   if (!flag_unit.empty()) return unit_factor(flag_unit, dim, std::string("--") + what + "-unit");
   const HeaderField h = split_header(header);
+  if (h.unit.empty()) return 1.0;  // no unit in the header: SI
   for (auto u : accepted_units(dim))
     if (!u.empty() && h.unit == u) return unit_factor(u, dim, header);
-  return 1.0;  // no recognised unit in the header: SI
+  std::string units;
+  for (auto u : accepted_units(dim))
+    if (!u.empty()) units += (units.empty() ? "" : ", ") + std::string(u);
+  throw InputError("column '" + header + "': unknown " + std::string(dimension_name(dim)) +
+                   " unit '" + h.unit + "' (use " + units + ", or give --" + what + "-unit)");
 }
 
 int run(const InvertOptions& o) {

@@ -54,7 +54,8 @@ TEST(ModelCli, BadInputOneLineErrorNonZeroExitNoFile) {
                  "friction angle phi = 0 deg must be in (0, 60] deg"},
         BadInput{"--material angular --half-angle 90deg --radius 1mm",
                  "half-angle Theta = 90 deg must be in (0, 90) deg"},
-        BadInput{"--material angular --half-angle 30deg --radius 0", "radius R = 0 m must be > 0 m"},
+        BadInput{"--material angular --half-angle 30deg --radius 0", "radius R = 0 m must be in (0, 1000] m"},
+        BadInput{"--material angular --half-angle 30deg --radius 1e308", "radius R = 1e+308 m must be in (0, 1000] m"},
         BadInput{"--material angular --half-angle 30deg --radius 1mm --cohesion -1Pa",
                  "cohesion C = -1 Pa must be >= 0 Pa"},
         BadInput{"--material angular --half-angle 30deg --radius 1mm --packing 1.0",
@@ -64,7 +65,7 @@ TEST(ModelCli, BadInputOneLineErrorNonZeroExitNoFile) {
         BadInput{"--material angular --half-angle 30deg --radius 1mm --density -5",
                  "grain density rho_g = -5 kg/m3 must be > 0 kg/m3"},
         BadInput{"--material angular --half-angle 30deg --radius 1mm --depth-max 0",
-                 "maximum depth = 0 m must be > 0 m"},
+                 "maximum depth = 0 m must be in (0, 1000] m"},
         BadInput{"--material angular --half-angle 30deg --radius 1mm --depth-max nan",
                  "maximum depth = 'nan' must be finite"},
         BadInput{"--material angular --half-angle 30deg --radius 1mm --depth-max 1e308km",
@@ -159,6 +160,10 @@ TEST(InvertCli, MalformedCurvesNameTheLine) {
   r = run_granpen("invert short.csv --material angular --half-angle 30deg --radius 1cm --json r.json", dir);
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.output, HasSubstr("at least 4"));
+  std::ofstream(dir / "parsecs.csv") << "depth_parsecs,F_N\n0.01,1\n0.02,2\n0.03,3\n0.04,4\n";
+  r = run_granpen("invert parsecs.csv --material angular --half-angle 30deg --radius 1cm", dir);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("column 'depth_parsecs': unknown length unit 'parsecs'"));
   r = run_granpen("invert none.csv --material angular --half-angle 30deg --radius 1cm", dir);
   EXPECT_NE(r.exit_code, 0);
   EXPECT_FALSE(std::filesystem::exists(dir / "r.json"));

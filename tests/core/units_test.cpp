@@ -53,7 +53,7 @@ TEST(Range, MessagesNameValueAndRange) {
     params::kRadius.check(-1.0);
     FAIL() << "no exception";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "radius R = -1 m must be > 0 m");
+    EXPECT_STREQ(e.what(), "radius R = -1 m must be in (0, 1000] m");
   }
   EXPECT_NO_THROW(params::kFrictionAngle.check(60.0 * kDegree));
   EXPECT_THROW(params::kFrictionAngle.check(0.0), InputError);
