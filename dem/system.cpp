@@ -14,6 +14,25 @@
 namespace granpen::dem {
 namespace {
 
+// The rolling torque of one contact (Jiang, Eq. 5, or LIGGGHTS epsd3), with its spring history
+// hr[0..2] loaded and stored; shared by particle-particle and particle-wall contacts. `inertia`
+// is only used by epsd3.
+template <RollingModel R>
+inline Vec3 rolling_torque(double* hr, const Vec3& wr, const Vec3& nrm, const ContactModel& m,
+                           double r_eff, double kn, double gn, double inertia, double fn,
+                           double dt) {
+  Vec3 th{hr[0], hr[1], hr[2]};
+  bool lim = false;
+  Vec3 mr;
+  if constexpr (R == RollingModel::kJiang) {
+    mr = jiang_rolling_torque(th, wr, nrm, m.chi, r_eff, kn, gn, fn, dt, lim);
+  } else {
+    mr = epsd3_rolling_torque(th, wr, nrm, m.epsd3, r_eff, kn, inertia, fn, dt, lim);
+  }
+  hr[0] = th.x; hr[1] = th.y; hr[2] = th.z;
+  return mr;
+}
+
 constexpr double kInertiaFactor = 0.4;  // I = 2/5 m r^2 (solid sphere)
 constexpr double kMaxSpeed = 20.0;      // [m/s] a grain faster than this is a blow-up
 constexpr int kForceComponents = 6;     // fx fy fz tx ty tz per particle in thread buffers
@@ -409,23 +428,16 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
         const Vec3 ft = tangential_force(s, vt, nrm, c.kt, c.gt, m.mu_pp, fn, dt, sliding);
         h[0] = s.x; h[1] = s.y; h[2] = s.z;
         Vec3 force = nrm * fn + ft;
-        Vec3 tq_i = cross(nrm, ft) * (-cri);
-        Vec3 tq_j = cross(nrm, ft) * (-crj);
+        const Vec3 nxft = cross(nrm, ft);
+        Vec3 tq_i = nxft * (-cri);
+        Vec3 tq_j = nxft * (-crj);
         if constexpr (R != RollingModel::kNone || Twist) {
           const Vec3 wrel = wi - wj;
           const double ws = dot(wrel, nrm);
           if constexpr (R != RollingModel::kNone) {
             const Vec3 wr = wrel - nrm * ws;
-            double* hr = h + Layout::kOffRolling;
-            Vec3 th{hr[0], hr[1], hr[2]};
-            bool lim = false;
-            Vec3 mr;
-            if constexpr (R == RollingModel::kJiang) {
-              mr = jiang_rolling_torque(th, wr, nrm, m.chi, r_eff, c.kn, c.gn, fn, dt, lim);
-            } else {
-              mr = epsd3_rolling_torque(th, wr, nrm, m.epsd3, r_eff, c.kn, pk.i_eff, fn, dt, lim);
-            }
-            hr[0] = th.x; hr[1] = th.y; hr[2] = th.z;
+            const Vec3 mr = rolling_torque<R>(h + Layout::kOffRolling, wr, nrm, m, r_eff, c.kn,
+                                              c.gn, pk.i_eff, fn, dt);
             tq_i += mr;
             tq_j -= mr;
           }
@@ -493,18 +505,9 @@ void System::wall_rows(std::size_t t, std::size_t& bad, std::size_t& bad_speed) 
     const double wsn = dot(wi, nrm);
     if constexpr (R != RollingModel::kNone) {
       const Vec3 wr = wi - nrm * wsn;
-      double* hr = h + Layout::kOffRolling;
-      Vec3 th{hr[0], hr[1], hr[2]};
-      bool lim = false;
-      Vec3 mr;
-      if constexpr (R == RollingModel::kJiang) {
-        mr = jiang_rolling_torque(th, wr, nrm, m.chi, ri, c.kn, c.gn, fn, dt, lim);
-      } else {
-        const double ii = (kInertiaFactor + 1.0) * mi * ri * ri;
-        mr = epsd3_rolling_torque(th, wr, nrm, m.epsd3, ri, c.kn, ii, fn, dt, lim);
-      }
-      hr[0] = th.x; hr[1] = th.y; hr[2] = th.z;
-      torque += mr;
+      // epsd3 inertia of the grain against a wall, as LIGGGHTS: (I/(m r^2) + 1) m r^2.
+      const double ii = (R == RollingModel::kEpsd3) ? (kInertiaFactor + 1.0) * mi * ri * ri : 0.0;
+      torque += rolling_torque<R>(h + Layout::kOffRolling, wr, nrm, m, ri, c.kn, c.gn, ii, fn, dt);
     }
     if constexpr (Twist) {
       bool lim = false;
