@@ -143,10 +143,11 @@ TEST(WgMalt, FrozenPathIntegrationMatchesClosedForm) {
 }
 
 TEST(WgMalt, FrozenPathIsSecondOrder) {
-  // Midpoint marching error without extrapolation falls by 4 per halving of the step.
+  // The midpoint march is second order and ln_A_frozen_path extrapolates (n, 2n) once, which
+  // cancels the h^2 term: halving the step must then cut the error by far more than the factor 4
+  // of a plain second-order rule (8 is required here).
   const double phi = 30 * kDegree, eta = 0.3;
   const double exact = ln_A(eta, phi);
-  // Richardson on (n, 2n) cancels the h^2 term: error with n steps ~ h^4 is far below 1e-9.
   const double e1 = std::abs(ln_A_frozen_path(eta, phi, 50) - exact);
   const double e2 = std::abs(ln_A_frozen_path(eta, phi, 100) - exact);
   EXPECT_LT(e2, e1 / 8.0);
