@@ -9,6 +9,8 @@
 # Needs: build-dem2/bin/granpen (or GRANPEN=path), `apt-get install -y liggghts` for the peer.
 # Prints particle-steps/s of both engines and the ratios; outputs in $WORK (default /tmp/vs_liggghts).
 set -euo pipefail
+# a python3 with numpy (the pyenv python3 on PATH has none)
+PY=${PY:-/usr/bin/python3}
 # libgomp spins at barriers by default; on a shared, overloaded machine that stalls 2 threads
 # (docs/performance.md). Passive waiting unless told otherwise.
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
@@ -24,7 +26,7 @@ chmod -R u+w "$WORK/lig"
 CASE=$ROOT/cases/dem/liggghts_bench.toml
 LAYER=$WORK/lig/out/layer.dump
 # LIGGGHTS runs ceil(FRAC (gap + h) / (v dt)) steps; granpen stops at depth FRAC (gap + h) - gap
-DEPTH=$(python3 -c "import math; h=0.012/math.tan(math.radians(30)); print('%.9f' % (${FRAC}*(0.0005+h)-0.0005))")
+DEPTH=$("$PY" -c "import math; h=0.012/math.tan(math.radians(30)); print('%.9f' % (${FRAC}*(0.0005+h)-0.0005))")
 echo "FRAC=$FRAC: stop depth $DEPTH m"
 note_load() { echo "== $(date '+%F %T') $1: loadavg $(cut -d' ' -f1-3 /proc/loadavg)"; ps -eo pcpu,comm --sort=-pcpu | sed -n 2,5p; }
 
@@ -33,7 +35,7 @@ run_granpen() {  # threads
   note_load "granpen $t threads" | tee -a "$WORK/load.txt" >/dev/null
   /usr/bin/time -v -o "$WORK/granpen_t$t.time" "$GRANPEN" dem penetrate "$CASE" --layer "$LAYER" \
     --depth "$DEPTH" --threads "$t" --quiet -o "$WORK/granpen_t$t" > "$WORK/granpen_t$t.screen"
-  python3 - "$WORK/granpen_t$t/summary.json" "$WORK/granpen_t$t.time" <<'PY'
+  "$PY" - "$WORK/granpen_t$t/summary.json" "$WORK/granpen_t$t.time" <<'PY'
 import json, sys, re
 s = json.load(open(sys.argv[1]))
 rss = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", open(sys.argv[2]).read()).group(1))
@@ -55,7 +57,7 @@ run_liggghts() {  # ranks
   fi
   note_load "liggghts $np ranks" | tee -a "$WORK/load.txt" >/dev/null
   local zs
-  zs=$(cd "$WORK/lig" && python3 analyze.py layer out/layer.dump 2>/dev/null | tail -1)
+  zs=$(cd "$WORK/lig" && "$PY" analyze.py layer out/layer.dump 2>/dev/null | tail -1)
   if [ "$np" = 1 ]; then
     (cd "$WORK/lig" && liggghts -in in.cone.liggghts -var zsurf "$zs" -var tag np1 -var frac "$FRAC" \
        -log out/log.cone_np1 > out/cone_np1.screen 2>&1)
@@ -63,7 +65,7 @@ run_liggghts() {  # ranks
     (cd "$WORK/lig" && mpirun --allow-run-as-root --oversubscribe -np "$np" liggghts -in in.cone.liggghts \
        -var zsurf "$zs" -var tag np$np -var frac "$FRAC" -log out/log.cone_np$np > out/cone_np$np.screen 2>&1)
   fi
-  python3 - "$WORK/lig/out/log.cone_np$np" "$np" <<'PY'
+  "$PY" - "$WORK/lig/out/log.cone_np$np" "$np" <<'PY'
 import re, sys
 txt = open(sys.argv[1]).read()
 m = re.findall(r"Loop time of ([\d.e+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", txt)[-1]
@@ -80,6 +82,6 @@ for t in 1 2; do
 done
 if [ -z "${SKIP_LIGGGHTS:-}" ]; then
   for t in 1 2; do
-    python3 -c "g=float(open('$WORK/granpen_t$t/summary.json.rate').read()); l=float(open('$WORK/lig/out/log.cone_np$t.rate').read()); print('ratio granpen/LIGGGHTS, %d thread(s) vs %d rank(s): %.1fx' % ($t, $t, g/l))"
+    "$PY" -c "g=float(open('$WORK/granpen_t$t/summary.json.rate').read()); l=float(open('$WORK/lig/out/log.cone_np$t.rate').read()); print('ratio granpen/LIGGGHTS, %d thread(s) vs %d rank(s): %.1fx' % ($t, $t, g/l))"
   done
 fi
