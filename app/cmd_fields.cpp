@@ -1,0 +1,120 @@
+// `granpen fields SNAPSHOT`: the DEM fields of a `dem penetrate --snapshot-depths` snapshot,
+// coarse-grained around the cone axis, beside the slip-line field of the same cone and
+// material (docs/fields.md). Writes into --out: fields.vtu (the slip-line net with both fields),
+// fields_grid.vti (both on a regular r-z grid), cone_face.csv (sigma_z along the loaded
+// surface, both) and fields.json (where they agree).
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "app/command.hpp"
+#include "app/options.hpp"
+#include "compare/fields.hpp"
+#include "core/atomic_file.hpp"
+#include "core/csv.hpp"
+#include "core/error.hpp"
+#include "core/units.hpp"
+#include "dem/snapshot.hpp"
+
+namespace granpen::app {
+namespace {
+
+constexpr double kMaxPhi = 60.0 * kDegree;
+
+const ParamSpec kWidth{"width", "coarse-graining width w", Dimension::kLength, "mm", Range::positive(),
+                       std::nullopt, "standard deviation of the Gaussian (default: one mean grain diameter)"};
+const ParamSpec kPhi{"phi", "friction angle phi", Dimension::kAngle, "deg", Range::closed_open(0.0, kMaxPhi),
+                     std::nullopt, "friction angle of the slip-line field (default: the snapshot's material)"};
+const ParamSpec kWallFriction{"wall_friction", "wall friction tan(delta)", Dimension::kDimensionless, "",
+                              Range::non_negative(), std::nullopt, "mu_og on the cone face (default: the snapshot's)"};
+const ParamSpec kCohesion{"cohesion", "cohesion c", Dimension::kPressure, "Pa", Range::non_negative(), 0.0,
+                          "cohesion C' of the slip-line field (default 0)"};
+const ParamSpec kSurcharge{"surcharge", "surcharge q", Dimension::kPressure, "Pa", Range::non_negative(),
+                           std::nullopt, "surface pressure (default: P = f(Theta) rho_g psi g z_p)"};
+const ParamSpec kUnitWeight{"unit_weight", "unit weight gamma", Dimension::kUnitWeight, "N/m3",
+                            Range::non_negative(), std::nullopt, "unit weight (default rho_g psi g)"};
+const ParamSpec kPsi{"psi", "packing fraction psi", Dimension::kDimensionless, "", Range::open(0.0, 1.0),
+                     std::nullopt, "packing fraction (default: measured in the undisturbed layer)"};
+const ParamSpec kProbe{"surface_probe", "surface probe depth", Dimension::kLength, "mm", Range::positive(),
+                       std::nullopt, "depth of the grid row for the surface extent (default 2 w)"};
+
+struct Options {
+  std::string snapshot, out = ".";
+  std::optional<double> width, phi, wall_friction, cohesion, surcharge, unit_weight, psi, probe;
+  long long n = 60, grid_n = 81, face_bins = 8;
+  double moving = compare::kDefaultMovingFraction, with_cone = compare::kDefaultWithConeFraction;
+};
+
+int run(const Options& o) {
+  compare::FieldsOptions fo;
+  fo.width = o.width.value_or(0.0);
+  fo.phi = o.phi;
+  fo.wall_friction = o.wall_friction;
+  fo.cohesion = o.cohesion;
+  fo.surcharge = o.surcharge;
+  fo.unit_weight = o.unit_weight;
+  fo.packing_fraction = o.psi;
+  fo.surface_probe = o.probe;
+  require_in_range("slip-line refinement n", static_cast<double>(o.n), Range::positive());
+  require_in_range("grid points across r", static_cast<double>(o.grid_n), Range::positive());
+  require_in_range("cone-face bins", static_cast<double>(o.face_bins), Range::positive());
+  fo.n = static_cast<std::size_t>(o.n);
+  fo.grid_n = static_cast<std::size_t>(o.grid_n);
+  fo.face_bins = static_cast<std::size_t>(o.face_bins);
+  fo.moving_fraction = o.moving;
+  fo.with_cone_fraction = o.with_cone;
+  compare::validate(fo);
+  const dem::Snapshot snap = dem::read_snapshot(o.snapshot);
+  const compare::FieldsResult r = compare::side_by_side(snap, fo);
+  const std::filesystem::path out(o.out);
+  std::filesystem::create_directories(out);
+  write_file_atomic(out / "fields.vtu", r.vtu);
+  write_file_atomic(out / "fields_grid.vti", r.vti);
+  write_csv(out / "cone_face.csv", r.face);
+  write_file_atomic(out / "fields.json", r.report.dump(2) + "\n");
+  const auto& js = r.report;
+  std::cout << "snapshot: " << snap.size() << " grains, " << snap.contacts.size() << " contacts, tip depth "
+            << snap.depth * 1e3 << " mm\n"
+            << "coarse graining: w = " << js["coarse_graining"]["width_w_m"].get<double>() * 1e3 << " mm\n"
+            << "surface extent: DEM r = " << js["surface_extent"]["dem_r_m"].dump() << " m, slip line r = "
+            << js["surface_extent"]["slip_line_r_m"].dump() << " m\n"
+            << "cone force: DEM " << js["cone_face"]["dem_force_z_N"].dump() << " N, slip line "
+            << js["cone_face"]["slip_line_force_N"].dump() << " N\n";
+  if (js["slip_line"]["stagnant_zone"].get<bool>())
+    std::cout << "stagnant zone below the tip: DEM " << js["stagnant_zone"]["dem_height_below_tip_m"].dump()
+              << " m, slip line " << js["stagnant_zone"]["slip_line_height_below_tip_m"].dump() << " m\n";
+  if (js["slip_line"]["folded"].get<bool>())
+    std::cerr << "granpen fields: warning: the slip-line net folds ("
+              << js["slip_line"]["fold_report"].get<std::string>() << ")\n";
+  std::cout << "wrote " << (out / "fields.vtu").string() << ", fields_grid.vti, cone_face.csv, fields.json\n";
+  return kExitOk;
+}
+
+const Registration reg{"fields", 35, [](CLI::App& parent) -> Runner {
+  auto* sub = parent.add_subcommand(
+      "fields", "DEM fields (coarse-grained snapshot) beside the slip-line field of the same cone");
+  auto o = std::make_shared<Options>();
+  sub->add_option("snapshot", o->snapshot, "snapshot_<depth>.bin from `granpen dem penetrate --snapshot-depths`")
+      ->required();
+  sub->add_option("--out,-o", o->out, "output folder (created if missing)");
+  add_quantity(sub, "--width", o->width, kWidth);
+  add_quantity(sub, "--phi", o->phi, kPhi);
+  add_quantity(sub, "--wall-friction", o->wall_friction, kWallFriction);
+  add_quantity(sub, "--cohesion", o->cohesion, kCohesion);
+  add_quantity(sub, "--surcharge", o->surcharge, kSurcharge);
+  add_quantity(sub, "--unit-weight", o->unit_weight, kUnitWeight);
+  add_quantity(sub, "--psi", o->psi, kPsi);
+  add_quantity(sub, "--surface-probe", o->probe, kProbe);
+  sub->add_option("--n", o->n, "slip-line refinement (default 60)");
+  sub->add_option("--grid-n", o->grid_n, "grid points across r (default 81)");
+  sub->add_option("--face-bins", o->face_bins, "radial bins of the DEM cone-face traction (default 8)");
+  sub->add_option("--moving-fraction", o->moving, "plastic indicator: |V| > this x cone speed (default 0.05)");
+  sub->add_option("--with-cone-fraction", o->with_cone,
+                  "stagnant indicator: V_z > this x cone speed (default 0.8)");
+  return [o] { return run(*o); };
+}};
+
+}  // namespace
+}  // namespace granpen::app
