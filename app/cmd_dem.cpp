@@ -19,6 +19,7 @@
 #include "core/error.hpp"
 #include "dem/case.hpp"
 #include "dem/layer.hpp"
+#include "dem/snapshot.hpp"
 #include "dem/workflow.hpp"
 
 namespace granpen::app {
@@ -31,7 +32,7 @@ const ParamSpec kDepth{"stop_depth", "stop depth", Dimension::kLength, "mm", Ran
                        std::nullopt, "stop at this tip depth below the free surface"};
 
 struct DemOptions {
-  std::string case_file, layer, out = ".", resume, dump;
+  std::string case_file, layer, out = ".", resume, dump, snapshot_depths;
   int threads = 0;
   std::optional<double> depth;
   bool quiet = false;
@@ -85,6 +86,8 @@ int run_penetrate(const DemOptions& o) {
   dem::PenetrateOptions opt;
   opt.stop_depth = o.depth;
   if (!o.resume.empty()) opt.resume_dir = o.resume;
+  if (!o.snapshot_depths.empty())
+    opt.snapshot_depths = dem::parse_snapshot_depths(o.snapshot_depths, o.depth.value_or(c.cone.final_depth()));
   const dem::PenetrateResult r = dem::penetrate(c, layer, ctl, opt);
   if (ctl.progress) std::cerr << "\n";
   if (r.interrupted) {
@@ -145,6 +148,8 @@ const Registration reg{"dem", 40, [](CLI::App& parent) -> Runner {
   pe->add_option("--layer", o->layer, "layer dump (granpen dem pack or LIGGGHTS: id type radius x y z)");
   pe->add_option("--resume", o->resume, "continue the run checkpointed in this folder");
   add_quantity(pe, "--depth", o->depth, kDepth);
+  pe->add_option("--snapshot-depths", o->snapshot_depths,
+                 "tip depths (e.g. 5mm,10mm) at which DIR/snapshot_<depth>mm.bin is written (granpen fields)");
   common(pe);
   auto* im = sub->add_subcommand("import", "read a LIGGGHTS/LAMMPS dump: statistics and VTP");
   im->add_option("dump", o->dump, "text dump with columns id type radius x y z")->required();

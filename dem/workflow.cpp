@@ -14,6 +14,7 @@
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
+#include "dem/snapshot.hpp"
 
 namespace granpen::dem {
 namespace {
@@ -629,8 +630,16 @@ PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl
       sys.set_cone(cs);
       sys.compute_forces();
     }
+    // Snapshots (--snapshot-depths): the step that reaches a depth records its contacts.
+    const double depth_now = sys.cone() ? st.free_surface - sys.cone()->tip.z : -stop;
+    const std::vector<double> snaps = sys.cone() ? snapshots_due(opt.snapshot_depths, depth_now, depth_now + travel_per_step)
+                                                 : std::vector<double>{};
+    sys.set_record_contacts(!snaps.empty());
     sys.step();
     ++st.done;
+    for (const double d : snaps)
+      write_snapshot(ctl.out_dir / snapshot_file_name(d),
+                     make_snapshot(sys, c, st.free_surface, st.free_surface - sys.cone()->tip.z));
     if (sys.cone()) {
       const auto& cs = *sys.cone();
       st.sum_fx += cs.force.x; st.sum_fy += cs.force.y; st.sum_fz += cs.force.z;

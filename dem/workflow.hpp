@@ -102,6 +102,9 @@ struct PenetrateResult {
 struct PenetrateOptions {
   std::optional<double> stop_depth;       // overrides the case
   std::optional<std::filesystem::path> resume_dir;  // continue from resume_dir/checkpoint.bin
+  // Tip depths at which out_dir/snapshot_<depth>mm.bin is written (dem/snapshot.hpp), with
+  // the contacts of that step's force evaluation; each must be in (0, stop depth].
+  std::vector<double> snapshot_depths;
 };
 
 /// `granpen dem penetrate`: the cone at constant speed into `layer` until fully buried (or
