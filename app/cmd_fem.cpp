@@ -1,5 +1,6 @@
 // `granpen fem`: the finite-element cross-check. A rigid flat punch (strip or circle, smooth or
-// rough) pushed by prescribed displacement into an elasto-plastic Mohr-Coulomb half-space, solved
+// rough) or a pre-embedded rigid cone (--half-angle; face smooth, rough or with wall friction
+// --wall-friction) pushed by prescribed displacement into an elasto-plastic Mohr-Coulomb half-space, solved
 // with PETSc (SNES Newton + line search; options under the prefix -fem_); progress per increment,
 // the load-displacement CSV, a VTU of displacement, stress and plastic strain, a JSON summary.
 // Runs under `mpirun -np N granpen fem ...` too: rank 0 prints and writes.
@@ -61,13 +62,19 @@ const ParamSpec kHFar{"h_far", "largest element size", Dimension::kLength, "m",
                       Range::positive(), std::nullopt, "largest element size (default 0.8 a)"};
 const ParamSpec kGrowth{"growth", "element size growth", Dimension::kDimensionless, "",
                         Range::closed(0.0, 2.0), 0.25, "size growth per unit distance from the edge"};
+const ParamSpec kHalfAngle{"half_angle", "cone half-angle Theta", Dimension::kAngle, "deg",
+                           Range::closed(5.0 * kDegree, 89.0 * kDegree), std::nullopt,
+                           "pre-embedded cone of this half-angle (default: flat punch)"};
+const ParamSpec kWallFriction{"wall_friction", "wall friction mu = tan(delta)",
+                              Dimension::kDimensionless, "", Range::closed(0.0, 1.0), 0.0,
+                              "Coulomb friction on the cone face (full sliding)"};
 const ParamSpec kSettlement{"displacement", "final settlement", Dimension::kLength, "m",
                             Range::positive(), std::nullopt, "final punch settlement (default 0.05 a)"};
 
 struct FemOptions {
   std::string case_file, symmetry, base;
   std::optional<double> E, nu, c, phi, psi, q, gamma, k0, radius, extent_r, extent_z, h_edge,
-      h_far, growth, settlement;
+      h_far, growth, settlement, half_angle, wall_friction;
   std::optional<long long> increments, quadrature;
   std::optional<double> plateau;
   std::string out_csv, out_vtu, json, petsc_options, description;
@@ -82,7 +89,7 @@ void merge_case(FemOptions& o) {
                         "cohesion", "phi", "psi", "surcharge", "unit_weight", "k0", "radius",
                         "extent_r", "extent_z", "h_edge", "h_far", "growth", "displacement",
                         "increments", "quadrature", "plateau_tolerance", "out_csv", "out_vtu",
-                        "json", "petsc_options"});
+                        "json", "petsc_options", "half_angle", "wall_friction"});
   if (o.symmetry.empty()) o.symmetry = t.string("symmetry", std::string("axisymmetric"));
   if (o.base.empty()) o.base = t.string("base", std::string("smooth"));
   auto take = [&](std::optional<double>& v, const ParamSpec& spec) {
@@ -103,6 +110,8 @@ void merge_case(FemOptions& o) {
   take(o.h_far, kHFar);
   take(o.growth, kGrowth);
   take(o.settlement, kSettlement);
+  take(o.half_angle, kHalfAngle);
+  take(o.wall_friction, kWallFriction);
   auto take_int = [&](std::optional<long long>& v, const char* key) {
     if (v || !t.has(key)) return;
     const auto x = t.table()[key].value<long long>();
@@ -145,8 +154,14 @@ fem::PunchProblem build_problem(const FemOptions& o) {
   p.surcharge = o.q.value_or(0.0);
   p.unit_weight = o.gamma.value_or(0.0);
   p.k0 = o.k0.value_or(-1.0);
-  p.mesh = {a, o.extent_r.value_or(5.0 * a), o.extent_z.value_or(4.0 * a),
-            o.h_edge.value_or(a / 25.0), o.h_far.value_or(0.8 * a), o.growth.value_or(0.25)};
+  const double tip = o.half_angle ? a / std::tan(*o.half_angle) : 0.0;
+  p.mesh = {a, o.extent_r.value_or(5.0 * a), o.extent_z.value_or(4.0 * a + tip),
+            o.h_edge.value_or(a / 25.0), o.h_far.value_or(0.8 * a), o.growth.value_or(0.25),
+            o.half_angle.value_or(0.0)};
+  p.wall_friction = o.wall_friction.value_or(0.0);
+  if (p.rough && p.wall_friction > 0.0)
+    throw InputError("wall friction = " + format_number(p.wall_friction) +
+                     " with a rough base: give one of them (rough is full adhesion)");
   p.displacement = o.settlement.value_or(0.05 * a);
   if (o.increments) {
     require_in_range("increments", static_cast<double>(*o.increments), Range::closed(1.0, 1e5));
@@ -183,6 +198,11 @@ int run(FemOptions o) {
   const double a = problem.mesh.intruder_radius;
   if (rank == 0 && !o.quiet)
     std::cout << "granpen fem: " << (strip ? "strip (plane strain)" : "circle (axisymmetric)")
+              << (problem.mesh.cone_half_angle > 0.0
+                      ? ", pre-embedded cone, half-angle " +
+                            format_number(problem.mesh.cone_half_angle / kDegree) +
+                            " deg, wall friction " + format_number(problem.wall_friction)
+                      : std::string())
               << ", " << (problem.rough ? "rough" : "smooth") << ", phi = "
               << problem.material.phi / kDegree << " deg, c = " << problem.material.cohesion
               << " Pa, q = " << problem.surcharge << " Pa\n";
@@ -201,7 +221,29 @@ int run(FemOptions o) {
   nlohmann::json js;
   js["version"] = kVersion;
   js["description"] = o.description;
-  js["geometry"] = strip ? "strip" : "circle";
+  const bool cone = problem.mesh.cone_half_angle > 0.0;
+  js["geometry"] = cone ? (strip ? "wedge" : "cone") : (strip ? "strip" : "circle");
+  if (cone) {
+    js["half_angle_deg"] = problem.mesh.cone_half_angle / kDegree;
+    js["wall_friction"] = problem.wall_friction;
+    js["tip_depth_m"] = mesh::cone_tip_depth(problem.mesh);
+    const auto& k = res.contact;
+    js["contact"] = {{"face_nodes", k.face_nodes},
+                     {"tension_nodes", k.tension_nodes},
+                     {"reverse_slip_nodes", k.reverse_slip_nodes},
+                     {"normal_force_N", k.normal_force},
+                     {"tangential_force_N", k.tangential_force},
+                     {"tangential_over_normal",
+                      k.normal_force != 0.0 ? k.tangential_force / k.normal_force : 0.0}};
+  }
+  {
+    const fem::StagnantZone z = fem::stagnant_zone(problem, res);
+    js["rigid_axis_zone"] = {{"threshold", z.threshold},
+                             {"tip_depth_m", z.tip_depth},
+                             {"apex_depth_m", z.apex_depth},
+                             {"half_angle_deg", z.half_angle / kDegree},
+                             {"beta_deg", 45.0 - 0.5 * problem.material.phi / kDegree}};
+  }
   js["base"] = problem.rough ? "rough" : "smooth";
   js["phi_deg"] = problem.material.phi / kDegree;
   js["psi_deg"] = problem.material.psi / kDegree;
@@ -228,6 +270,11 @@ int run(FemOptions o) {
   js["peak_pressure_Pa"] = peak;
   if (c > 0.0) js["N_c_equivalent"] = (res.limit_pressure - q) / c;
   if (q > 0.0 && c == 0.0) js["N_q_equivalent"] = res.limit_pressure / q;
+  // The cone's K_phi = (q_avg + H) / (P + H), H = c cot(phi) (docs/theory/slip-line.md, sec. 6).
+  if (cone && problem.material.phi > 0.0) {
+    const double H = c / std::tan(problem.material.phi);
+    js["K_phi"] = (res.limit_pressure + H) / (q + H);
+  }
   js["increments"] = res.curve.size() - 1;
   js["newton_iterations"] = res.newton_iterations;
   js["processes"] = res.processes;
@@ -269,7 +316,8 @@ int run(FemOptions o) {
                                     {"sigma_tt_Pa", f.sigma_tt},
                                     {"sigma_rz_Pa", f.sigma_rz},
                                     {"plastic_strain_eq", f.plastic_strain},
-                                    {"yielded_fraction", f.plastic}}));
+                                    {"yielded_fraction", f.plastic},
+                                    {"plastic_rate", f.plastic_rate}}));
   }
   if (!o.json.empty()) write_file_atomic(o.json, js.dump(2) + "\n");
   if (!res.failure.empty()) throw ComputeError(res.failure);
@@ -278,7 +326,7 @@ int run(FemOptions o) {
 
 const Registration reg{"fem", 35, [](CLI::App& parent) -> Runner {
   auto* sub = parent.add_subcommand(
-      "fem", "finite-element cross-check: rigid punch into an elasto-plastic Mohr-Coulomb layer");
+      "fem", "finite-element cross-check: rigid punch or cone into an elasto-plastic Mohr-Coulomb layer");
   auto o = std::make_shared<FemOptions>();
   sub->add_option("case", o->case_file, "TOML case file ([fem] table; flags override it)");
   sub->add_option("--symmetry", o->symmetry, "axisymmetric (circle) | plane_strain (strip)");
@@ -298,6 +346,8 @@ const Registration reg{"fem", 35, [](CLI::App& parent) -> Runner {
   add_quantity(sub, "--h-far", o->h_far, kHFar);
   add_quantity(sub, "--growth", o->growth, kGrowth);
   add_quantity(sub, "--displacement", o->settlement, kSettlement);
+  add_quantity(sub, "--half-angle", o->half_angle, kHalfAngle);
+  add_quantity(sub, "--wall-friction", o->wall_friction, kWallFriction);
   sub->add_option("--increments", o->increments, "nominal number of equal increments (20)");
   sub->add_option("--quadrature", o->quadrature, "Gauss points per element: 3 or 6 (6)");
   sub->add_option("--plateau-tolerance", o->plateau, "relative force rise per nominal increment counted as a plateau (1e-3)");

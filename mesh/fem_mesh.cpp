@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <string>
 #include <utility>
 
@@ -30,6 +31,9 @@ using KPoint = Kernel::Point_2;
 constexpr double kShapeBound = 0.125;
 // Relative tolerance for "lies on a boundary line", in units of the domain size.
 constexpr double kOnLineTolerance = 1e-9;
+// Cone half-angles accepted [deg] (0 is the flat intruder).
+constexpr double kMinConeDeg = 5.0;
+constexpr double kMaxConeDeg = 89.0;
 // Most vertices the mesher may create (a guard against a size field far too fine).
 constexpr std::size_t kMaxVertices = 400000;
 
@@ -90,6 +94,16 @@ void validate(const FemMeshSpec& s) {
                      " m must exceed the intruder radius a = " + std::to_string(s.intruder_radius) +
                      " m");
   if (s.h_edge > s.h_far) throw InputError("mesh h_edge must not exceed h_far");
+  if (s.cone_half_angle != 0.0) {
+    constexpr double kDeg = std::numbers::pi / 180.0;
+    require_in_range("cone half-angle Theta", s.cone_half_angle,
+                     Range::closed(kMinConeDeg * kDeg, kMaxConeDeg * kDeg), kDeg, "deg");
+    const double tip = s.intruder_radius / std::tan(s.cone_half_angle);
+    if (tip >= 0.9 * s.extent_z)
+      throw InputError("mesh extent_z = " + std::to_string(s.extent_z) +
+                       " m must exceed the cone tip depth a cot(Theta) = " + std::to_string(tip) +
+                       " m by 10 %");
+  }
   const double area = s.extent_r * s.extent_z;
   if (area / (s.h_edge * s.h_edge) > static_cast<double>(kMaxVertices) * 1e3)
     throw InputError("mesh h_edge is too small for the extent (too many elements)");
@@ -122,8 +136,19 @@ void discretize(const FemMeshSpec& s, Point p, Point q, std::vector<Point>& out)
 
 }  // namespace
 
+double cone_tip_depth(const FemMeshSpec& s) {
+  return s.cone_half_angle > 0.0 ? s.intruder_radius / std::tan(s.cone_half_angle) : 0.0;
+}
+
 double fem_mesh_size(const FemMeshSpec& s, double x, double y) {
-  const double d = std::hypot(x - s.intruder_radius, y);
+  double d = std::hypot(x - s.intruder_radius, y);
+  if (s.cone_half_angle > 0.0) {
+    // Distance to the face segment from the tip (0, -h) to the edge (a, 0).
+    const double h = cone_tip_depth(s), a = s.intruder_radius;
+    const double ex = a, ey = h, len2 = a * a + h * h;
+    const double t = std::clamp((x * ex + (y + h) * ey) / len2, 0.0, 1.0);
+    d = std::hypot(x - t * ex, y + h - t * ey);
+  }
   return std::min(s.h_far, s.h_edge + s.growth * d);
 }
 
@@ -132,12 +157,15 @@ FemMesh build_fem_mesh(const FemMeshSpec& spec) {
   const double a = spec.intruder_radius, R = spec.extent_r, H = spec.extent_z;
   // Boundary polygon, counter-clockwise: axis top (0, 0) -> down the axis -> bottom -> up the
   // outer side -> along the surface back to the edge (a, 0) and the axis.
+  // Cone: the axis starts at the tip (0, -h) and the surface part ends at the edge, from which
+  // the face runs back to the tip.
+  const double tip = cone_tip_depth(spec);
   std::vector<Point> ring;
-  discretize(spec, {0.0, 0.0}, {0.0, -H}, ring);
+  discretize(spec, {0.0, -tip}, {0.0, -H}, ring);
   discretize(spec, {0.0, -H}, {R, -H}, ring);
   discretize(spec, {R, -H}, {R, 0.0}, ring);
   discretize(spec, {R, 0.0}, {a, 0.0}, ring);
-  discretize(spec, {a, 0.0}, {0.0, 0.0}, ring);
+  discretize(spec, {a, 0.0}, {0.0, -tip}, ring);
 
   Cdt cdt;
   std::vector<Cdt::Vertex_handle> handles;
@@ -189,9 +217,13 @@ FemMesh build_fem_mesh(const FemMeshSpec& spec) {
     if (std::abs(p.x - R) <= tol) t |= kTagOuter;
     if (std::abs(p.y + H) <= tol) t |= kTagBottom;
     if (std::abs(p.y) <= tol) {
-      if (p.x <= a + tol) t |= kTagIntruder;
+      if (tip == 0.0 && p.x <= a + tol) t |= kTagIntruder;
       if (p.x >= a - tol) t |= kTagSurface;
     }
+    // Cone face: z = -(a - r) cot(Theta), 0 <= r <= a (distance to the line below tol).
+    if (tip > 0.0 && p.x <= a + tol &&
+        std::abs(p.y + (a - p.x) * tip / a) * a / std::hypot(a, tip) <= tol)
+      t |= kTagIntruder;
     m.tags[i] = t;
   }
   for (const auto& [key, k] : midside) {

@@ -1,8 +1,11 @@
 #pragma once
 // Quadratic (6-node) triangle meshes of the r-z half-space [0, R] x [-H, 0] under a flat
-// intruder of radius (half-width) a on the surface z = 0, for the finite-element cross-check.
-// CGAL Delaunay refinement with a size field that grows linearly away from the intruder edge
-// (a, 0); the edge is a mesh vertex, so the mesh conforms to the intruder boundary.
+// intruder of radius (half-width) a on the surface z = 0, or around a pre-embedded rigid cone of
+// half-angle Theta whose section at the surface z = 0 has radius a (the cone region
+// 0 <= r <= a, 0 >= z >= -(a - r) cot Theta is cut out; its face is a mesh boundary), for the
+// finite-element cross-check. CGAL Delaunay refinement with a size field that grows linearly
+// away from the intruder edge (a, 0) (cone: away from the whole face); the edge (and the cone
+// tip) are mesh vertices, so the mesh conforms to the intruder boundary.
 // Knows geometry only: nodes, elements and the boundary each node lies on.
 #include <array>
 #include <cstddef>
@@ -21,6 +24,7 @@ struct FemMeshSpec {
   double h_edge = 0.0;
   double h_far = 0.0;
   double growth = 0.3;
+  double cone_half_angle = 0.0;  // Theta [rad]; 0: flat intruder on the surface
 };
 
 /// Boundary tags of a node (bit flags; a corner node carries two).
@@ -29,7 +33,8 @@ enum NodeTag : unsigned {
   kTagOuter = 2U,     // r = R
   kTagBottom = 4U,    // z = -H
   kTagSurface = 8U,   // z = 0, r >= a (free surface; carries the surcharge)
-  kTagIntruder = 16U  // z = 0, r <= a (the intruder base; the edge node is both)
+  kTagIntruder = 16U  // the intruder surface: flat, z = 0, r <= a; cone, its face from the tip
+                      // (on the axis) to the edge (a, 0); the edge node is also kTagSurface
 };
 
 /// A 6-node triangle: vertices 0, 1, 2 counter-clockwise, then the mid-side nodes of the edges
@@ -47,6 +52,9 @@ struct FemMesh {
 
 /// Checks the spec and meshes; throws InputError on a bad spec, ComputeError if CGAL fails.
 FemMesh build_fem_mesh(const FemMeshSpec& spec);
+
+/// Depth a cot(Theta) of the cone tip below the surface [m] (0 for a flat intruder).
+double cone_tip_depth(const FemMeshSpec& spec);
 
 /// The local element size of the spec at (x, y) [m].
 double fem_mesh_size(const FemMeshSpec& spec, double x, double y);

@@ -39,7 +39,14 @@ struct Model {
   std::size_t elem_begin = 0, elem_end = 0;  // this process's elements
   PetscInt row_begin = 0, row_end = 0;       // this process's rows
   std::vector<char> fixed;                   // Dirichlet dofs
-  std::vector<double> prescribed;            // their values this increment
+  std::vector<double> prescribed;            // their values this increment (mixed: the z slot
+                                             // holds the normal displacement of the face)
+  // Cone face nodes with a mixed condition: the r row of the node is the friction relation
+  // w . (f_int - f_ext) = 0, the z row the normal constraint n . u = prescribed.
+  std::vector<char> mixed;                   // per node
+  double n_r = 0.0, n_z = 0.0;               // outward normal of the soil on the face
+  double w_r = 0.0, w_z = 0.0;               // e_t - mu n (e_t: up the face)
+  std::vector<double> ep_increment;          // last increment's equivalent plastic strain
   std::vector<Vec4> committed;               // plastic strain, my elements x Gauss points
   std::vector<PointState> states;            // last converged states, same layout
   std::vector<double> f_ext;                 // external loads (weight, surcharge), all dofs
@@ -96,12 +103,21 @@ PetscErrorCode form_function(SNES snes, Vec x, Vec r, void* ctx) {
       const auto k = static_cast<std::size_t>(d[i]);
       v[i] = m.fixed[k] ? 0.0 : f(static_cast<Eigen::Index>(i));
     }
+    for (std::size_t i = 0; i < 6; ++i)
+      if (m.mixed[m.mesh.elements[e][i]]) {
+        v[2 * i] = m.w_r * f(static_cast<Eigen::Index>(2 * i)) +
+                   m.w_z * f(static_cast<Eigen::Index>(2 * i + 1));
+        v[2 * i + 1] = 0.0;
+      }
     PetscCall(VecSetValues(r, 12, d.data(), v.data(), ADD_VALUES));
   }
   // External loads and Dirichlet rows, by the owner of each row.
   for (PetscInt i = m.row_begin; i < m.row_end; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const PetscScalar v = m.fixed[k] ? u[i] - m.prescribed[k] : -m.f_ext[k];
+    PetscScalar v = m.fixed[k] ? u[i] - m.prescribed[k] : -m.f_ext[k];
+    if (m.mixed[k / 2])
+      v = k % 2 == 0 ? -(m.w_r * m.f_ext[k] + m.w_z * m.f_ext[k + 1])
+                     : m.n_r * u[i - 1] + m.n_z * u[i] - m.prescribed[k];
     PetscCall(VecSetValues(r, 1, &i, &v, ADD_VALUES));
   }
   PetscCall(VecRestoreArrayRead(m.full, &u));
@@ -136,25 +152,39 @@ PetscErrorCode form_jacobian(SNES, Vec x, Mat J, Mat, void* ctx) {
     for (auto& row : rows)
       if (m.fixed[static_cast<std::size_t>(row)]) row = -1;
     Eigen::Matrix<double, 12, 12, Eigen::RowMajor> Kr = K;
+    // Mixed face nodes: the r row is the friction combination, the z row the constraint (below).
+    for (std::size_t i = 0; i < 6; ++i)
+      if (m.mixed[m.mesh.elements[e][i]]) {
+        const auto ir = static_cast<Eigen::Index>(2 * i);
+        Kr.row(ir) = m.w_r * K.row(ir) + m.w_z * K.row(ir + 1);
+        rows[2 * i + 1] = -1;
+      }
     PetscCall(MatSetValues(J, 12, rows.data(), 12, d.data(), Kr.data(), ADD_VALUES));
   }
   PetscCall(VecRestoreArrayRead(m.full, &u));
-  for (PetscInt i = m.row_begin; i < m.row_end; ++i)
-    if (m.fixed[static_cast<std::size_t>(i)]) PetscCall(MatSetValue(J, i, i, 1.0, ADD_VALUES));
+  for (PetscInt i = m.row_begin; i < m.row_end; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (m.fixed[k]) PetscCall(MatSetValue(J, i, i, 1.0, ADD_VALUES));
+    if (m.mixed[k / 2] && k % 2 == 1) {
+      PetscCall(MatSetValue(J, i, i - 1, m.n_r, ADD_VALUES));
+      PetscCall(MatSetValue(J, i, i, m.n_z, ADD_VALUES));
+    }
+  }
   PetscCall(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
   return 0;
 }
 
 // Commits the converged iterate: updates the Gauss-point states; returns the punch force and
-// the number of yielded Gauss points (summed over processes).
-std::pair<double, std::size_t> commit(Model& m, Vec x) {
+// the number of yielded Gauss points (summed over processes); fills `contact` (cone face).
+std::pair<double, std::size_t> commit(Model& m, Vec x, double settlement, ContactCheck& contact) {
   check(gather(m, x), "VecScatter");
   const PetscScalar* u = nullptr;
   check(VecGetArrayRead(m.full, &u), "VecGetArrayRead");
-  std::vector<double> reaction(m.intruder_dofs.size(), 0.0);
   double local_force = 0.0;
   std::size_t plastic = 0;
+  // Internal forces of the intruder nodes (both components), summed over processes below.
+  std::vector<double> f_face(m.fixed.size(), 0.0);
   for (std::size_t e = m.elem_begin; e < m.elem_end; ++e) {
     const auto d = m.dofs(e);
     m.set_coordinates(e);
@@ -164,14 +194,40 @@ std::pair<double, std::size_t> commit(Model& m, Vec x) {
                      nullptr, std::span(m.states).subspan(off, m.gauss));
     for (std::size_t i = 0; i < 6; ++i) {
       const std::size_t node = m.mesh.elements[e][i];
-      if ((m.mesh.tags[node] & mesh::kTagIntruder) != 0U) local_force -= f(static_cast<Eigen::Index>(2 * i + 1));
+      if ((m.mesh.tags[node] & mesh::kTagIntruder) != 0U) {
+        local_force -= f(static_cast<Eigen::Index>(2 * i + 1));
+        f_face[2 * node] += f(static_cast<Eigen::Index>(2 * i));
+        f_face[2 * node + 1] += f(static_cast<Eigen::Index>(2 * i + 1));
+      }
     }
   }
-  check(VecRestoreArrayRead(m.full, &u), "VecRestoreArrayRead");
   for (std::size_t k = 0; k < m.states.size(); ++k) {
+    m.ep_increment[k] = equivalent_plastic_strain(m.states[k].plastic_strain - m.committed[k]);
     m.committed[k] = m.states[k].plastic_strain;
     if (m.states[k].region != ReturnRegion::kElastic) ++plastic;
   }
+  contact = ContactCheck{};
+  if (m.n_r != 0.0 || m.n_z != 0.0) {
+    std::vector<double> f_all(f_face.size(), 0.0);
+    MPI_Allreduce(f_face.data(), f_all.data(), static_cast<int>(f_face.size()), MPI_DOUBLE,
+                  MPI_SUM, PETSC_COMM_WORLD);
+    // Up the face: n = (-cos Theta, sin Theta), e_t = (sin Theta, cos Theta) = (n_z, -n_r).
+    const double t_r = m.n_z, t_z = -m.n_r;
+    for (std::size_t node = 0; node < m.mesh.nodes.size(); ++node) {
+      if ((m.mesh.tags[node] & mesh::kTagIntruder) == 0U) continue;
+      const double Fr = f_all[2 * node] - m.f_ext[2 * node];
+      const double Fz = f_all[2 * node + 1] - m.f_ext[2 * node + 1];
+      const double N = -(Fr * m.n_r + Fz * m.n_z), T = -(Fr * t_r + Fz * t_z);
+      const double slip = u[2 * node] * t_r + (u[2 * node + 1] + settlement) * t_z;
+      ++contact.face_nodes;
+      if (N < 0.0) ++contact.tension_nodes;
+      // Slip below 1e-9 of the settlement counts as sticking, not reversed (the axis node).
+      if (slip < -1e-9 * settlement) ++contact.reverse_slip_nodes;
+      contact.normal_force += N;
+      contact.tangential_force += T;
+    }
+  }
+  check(VecRestoreArrayRead(m.full, &u), "VecRestoreArrayRead");
   // External loads on the punch nodes belong to the punch's reaction: F = -(f_int - f_ext)_z.
   PetscMPIInt rank = 0;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
@@ -184,18 +240,21 @@ std::pair<double, std::size_t> commit(Model& m, Vec x) {
   return {force, static_cast<std::size_t>(total)};
 }
 
-NodalFields nodal_fields(Model& m, Vec x) {
+// rate_scale = a / (settlement of the last increment).
+NodalFields nodal_fields(Model& m, Vec x, double rate_scale) {
   const std::size_t n = m.mesh.nodes.size();
-  constexpr std::size_t kFields = 7;  // 4 stresses, eq. plastic strain, plastic fraction, weight
+  constexpr std::size_t kFields = 8;  // 4 stresses, eq. plastic strain, plastic fraction, rate,
+                                      // weight
   std::vector<double> local(kFields * n, 0.0), sum(kFields * n, 0.0);
   for (std::size_t e = m.elem_begin; e < m.elem_end; ++e) {
     const std::size_t off = (e - m.elem_begin) * m.gauss;
     Vec4 s = Vec4::Zero();
-    double ep = 0.0, yielded = 0.0;
+    double ep = 0.0, yielded = 0.0, rate = 0.0;
     for (std::size_t q = 0; q < m.gauss; ++q) {
       s += m.states[off + q].stress;
       ep += equivalent_plastic_strain(m.states[off + q].plastic_strain);
       yielded += m.states[off + q].region != ReturnRegion::kElastic ? 1.0 : 0.0;
+      rate += m.ep_increment[off + q] * rate_scale;
     }
     const double g = static_cast<double>(m.gauss);
     for (std::size_t node : m.mesh.elements[e]) {
@@ -203,7 +262,8 @@ NodalFields nodal_fields(Model& m, Vec x) {
       for (Eigen::Index c = 0; c < 4; ++c) v[c] += s(c) / g;
       v[4] += ep / g;
       v[5] += yielded / g;
-      v[6] += 1.0;
+      v[6] += rate / g;
+      v[7] += 1.0;
     }
   }
   MPI_Reduce(local.data(), sum.data(), static_cast<int>(local.size()), MPI_DOUBLE, MPI_SUM, 0,
@@ -217,7 +277,7 @@ NodalFields nodal_fields(Model& m, Vec x) {
   check(VecGetArrayRead(m.full, &u), "VecGetArrayRead");
   for (std::size_t i = 0; i < n; ++i) {
     const double* v = &sum[kFields * i];
-    const double w = v[6] > 0.0 ? v[6] : 1.0;
+    const double w = v[7] > 0.0 ? v[7] : 1.0;
     out.u_r.push_back(u[2 * i]);
     out.u_z.push_back(u[2 * i + 1]);
     out.sigma_rr.push_back(v[0] / w);
@@ -226,6 +286,7 @@ NodalFields nodal_fields(Model& m, Vec x) {
     out.sigma_rz.push_back(v[3] / w);
     out.plastic_strain.push_back(v[4] / w);
     out.plastic.push_back(v[5] / w);
+    out.plastic_rate.push_back(v[6] / w);
   }
   check(VecRestoreArrayRead(m.full, &u), "VecRestoreArrayRead");
   return out;
@@ -275,6 +336,10 @@ void validate(const PunchProblem& p) {
   if (!(p.plateau_tolerance >= 0.0)) throw InputError("plateau_tolerance must be >= 0");
   if (p.k0 >= 0.0 && !(p.k0 > 0.0 && p.k0 < 5.0)) throw InputError("K0 must be in (0, 5)");
   if (p.material.phi >= kMaxPhi) throw InputError("friction angle phi must be < 60 deg");
+  require_in_range("wall friction mu = tan(delta)", p.wall_friction, Range::closed(0.0, 1.0));
+  if (p.wall_friction > 0.0 && p.mesh.cone_half_angle == 0.0)
+    throw InputError("wall friction = " + format_number(p.wall_friction) +
+                     " applies to a cone face only (a flat base is smooth or rough)");
   triangle_rule(p.quadrature);
 }
 
@@ -304,19 +369,34 @@ PunchResult run_punch(const PunchProblem& problem,
   m.elem_begin = ne * urank / usize;
   m.elem_end = ne * (urank + 1) / usize;
   m.committed.assign((m.elem_end - m.elem_begin) * m.gauss, Vec4::Zero());
+  m.ep_increment.assign(m.committed.size(), 0.0);
   m.states.assign(m.committed.size(), PointState{});
 
   // Boundary conditions: axis and outer side u_r = 0, bottom fixed, punch u_z prescribed
-  // (rough: u_r = 0 too).
+  // (rough: u_r = 0 too). Cone face (not rough): the normal displacement prescribed, the
+  // tangential force = mu x the normal force (mixed rows); the tip on the axis is fixed.
+  const bool cone = problem.mesh.cone_half_angle > 0.0;
+  if (cone) {
+    const double T = problem.mesh.cone_half_angle, mu = problem.wall_friction;
+    m.n_r = -std::cos(T);
+    m.n_z = std::sin(T);
+    m.w_r = std::sin(T) - mu * m.n_r;
+    m.w_z = std::cos(T) - mu * m.n_z;
+  }
   m.fixed.assign(N, 0);
+  m.mixed.assign(nn, 0);
   for (std::size_t i = 0; i < nn; ++i) {
     const unsigned t = m.mesh.tags[i];
     if ((t & (mesh::kTagAxis | mesh::kTagOuter | mesh::kTagBottom)) != 0U) m.fixed[2 * i] = 1;
     if ((t & mesh::kTagBottom) != 0U) m.fixed[2 * i + 1] = 1;
     if ((t & mesh::kTagIntruder) != 0U) {
-      m.fixed[2 * i + 1] = 1;
       m.intruder_dofs.push_back(2 * i + 1);
-      if (problem.rough) m.fixed[2 * i] = 1;
+      if (cone && !problem.rough && (t & mesh::kTagAxis) == 0U) {
+        m.mixed[i] = 1;
+      } else {
+        m.fixed[2 * i + 1] = 1;
+        if (problem.rough) m.fixed[2 * i] = 1;
+      }
     }
   }
   m.prescribed.assign(N, 0.0);
@@ -420,7 +500,7 @@ PunchResult run_punch(const PunchProblem& problem,
     if (rank == 0 && progress) progress(rec);
   };
   {
-    const auto [force, plastic] = commit(m, x);
+    const auto [force, plastic] = commit(m, x, 0.0, result.contact);
     record(IncrementRecord{}, force, plastic);
   }
   const double nominal = problem.displacement / problem.increments;
@@ -438,12 +518,26 @@ PunchResult run_punch(const PunchProblem& problem,
       check(VecCopy(saved, x), "VecCopy");
       if (last_increment > 0.0)
         check(VecAXPY(x, (target - settled) / last_increment, last_step), "VecAXPY");
-      for (std::size_t k : m.intruder_dofs) m.prescribed[k] = -target;
-      // Initial guess: the previous solution with the new prescribed values.
-      for (PetscInt i = m.row_begin; i < m.row_end; ++i)
-        if (m.fixed[static_cast<std::size_t>(i)])
-          check(VecSetValue(x, i, m.prescribed[static_cast<std::size_t>(i)], INSERT_VALUES),
-                "VecSetValue");
+      // The rigid intruder moves by (0, -target): u_z, or on a mixed face node n . u.
+      for (std::size_t k : m.intruder_dofs)
+        m.prescribed[k] = m.mixed[k / 2] ? -target * m.n_z : -target;
+      // Initial guess: the predictor with the new prescribed values (mixed nodes: projected
+      // onto the constraint n . u = prescribed).
+      check(gather(m, x), "VecScatter");
+      const PetscScalar* guess = nullptr;
+      check(VecGetArrayRead(m.full, &guess), "VecGetArrayRead");
+      std::vector<std::pair<PetscInt, double>> set;
+      for (PetscInt i = m.row_begin; i < m.row_end; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        if (m.fixed[k]) set.emplace_back(i, m.prescribed[k]);
+        if (m.mixed[k / 2]) {
+          const std::size_t kz = k | 1U;
+          const double gap = m.prescribed[kz] - (m.n_r * guess[kz - 1] + m.n_z * guess[kz]);
+          set.emplace_back(i, guess[k] + gap * (k % 2 == 0 ? m.n_r : m.n_z));
+        }
+      }
+      check(VecRestoreArrayRead(m.full, &guess), "VecRestoreArrayRead");
+      for (const auto& [i, v] : set) check(VecSetValue(x, i, v, INSERT_VALUES), "VecSetValue");
       check(VecAssemblyBegin(x), "VecAssemblyBegin");
       check(VecAssemblyEnd(x), "VecAssemblyEnd");
       check(SNESSolve(snes, nullptr, x), "SNESSolve");
@@ -474,7 +568,7 @@ PunchResult run_punch(const PunchProblem& problem,
     }
     check(VecWAXPY(last_step, -1.0, saved, x), "VecWAXPY");
     last_increment = settled - (result.curve.back().displacement);
-    const auto [force, plastic] = commit(m, x);
+    const auto [force, plastic] = commit(m, x, settled, result.contact);
     rec.index = ++index;
     rec.displacement = settled;
     rec.cuts = cuts;
@@ -495,13 +589,37 @@ PunchResult run_punch(const PunchProblem& problem,
       break;
     }
   }
-  result.fields = nodal_fields(m, x);
+  result.fields = nodal_fields(m, x, last_increment > 0.0 ? a / last_increment : 0.0);
   result.failure = failure;
   result.limit_force = result.curve.back().force;
   result.limit_pressure = result.curve.back().pressure;
   result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   result.mesh = std::move(m.mesh);
   return result;
+}
+
+StagnantZone stagnant_zone(const PunchProblem& problem, const PunchResult& result,
+                           double threshold) {
+  StagnantZone z;
+  z.threshold = threshold;
+  z.tip_depth = mesh::cone_tip_depth(problem.mesh);
+  const auto& m = result.mesh;
+  if (result.fields.plastic_rate.size() != m.nodes.size())
+    throw ComputeError("stagnant_zone needs the nodal fields of the result (rank 0)");
+  std::vector<std::pair<double, double>> axis;  // (depth, rate) below the tip
+  const double tol = 1e-9 * (problem.mesh.extent_r + problem.mesh.extent_z);
+  for (std::size_t i = 0; i < m.nodes.size(); ++i)
+    if ((m.tags[i] & mesh::kTagAxis) != 0U && -m.nodes[i].y > z.tip_depth + tol)
+      axis.emplace_back(-m.nodes[i].y, result.fields.plastic_rate[i]);
+  std::sort(axis.begin(), axis.end());
+  z.apex_depth = z.tip_depth;
+  for (const auto& [depth, rate] : axis) {
+    if (rate > threshold) break;
+    z.apex_depth = depth;
+  }
+  z.half_angle = z.apex_depth > 0.0 ? std::atan(problem.mesh.intruder_radius / z.apex_depth)
+                                    : std::numbers::pi / 2.0;
+  return z;
 }
 
 }  // namespace granpen::fem
