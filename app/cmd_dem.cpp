@@ -14,6 +14,7 @@
 
 #include <omp.h>
 
+#include "app/cmd_dem_export.hpp"
 #include "app/command.hpp"
 #include "app/options.hpp"
 #include "core/error.hpp"
@@ -157,7 +158,9 @@ const Registration reg{"dem", 40, [](CLI::App& parent) -> Runner {
   auto* rp = sub->add_subcommand("repose", "sand pile poured on a disk: angle of repose (Fig. 3)");
   rp->add_option("case", o->case_file, "DEM case TOML (docs/dem-case.md, [repose])")->required();
   common(rp);
-  return [o, pk, pe, im, rp]() -> int {
+  const NestedCommand ex = add_dem_export_liggghts(*sub);  // app/cmd_dem_export.cpp
+  return [o, pk, pe, im, rp, ex]() -> int {
+    if (ex.app->parsed()) return ex.run();
     if (pk->parsed()) return run_pack(*o);
     if (pe->parsed()) return run_penetrate(*o);
     if (im->parsed()) return run_import(*o);

@@ -1,0 +1,66 @@
+// `granpen dem export-liggghts CASE.toml DIR`: writes DIR/in.granpen (the LIGGGHTS deck, its
+// header lists the differences to granpen's engine) and DIR/cone.stl; run it with
+// `cd DIR && mpirun -np N liggghts -in in.granpen`, then give DIR/force_depth.txt to the
+// harness as a reference file. Format and mapping: docs/harness.md.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "app/cmd_dem_export.hpp"
+#include "app/options.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "dem/case.hpp"
+#include "dem/liggghts_export.hpp"
+
+namespace granpen::app {
+namespace {
+
+const ParamSpec kStopDepth{"stop_depth", "stop depth", Dimension::kLength, "mm", Range::positive(),
+                           std::nullopt, "stop at this tip depth below the free surface"};
+
+struct ExportOptions {
+  std::string case_file, dir;
+  std::size_t segments = dem::LiggghtsExportOptions{}.cone_segments;
+  bool drop_cohesion = false;
+  std::optional<double> depth;
+};
+
+int run_export(const ExportOptions& o) {
+  dem::DemCase c = dem::load_case(o.case_file);
+  if (o.depth) c.cone.stop_depth = o.depth;
+  dem::LiggghtsExportOptions opt;
+  opt.cone_segments = o.segments;
+  opt.drop_cohesion = o.drop_cohesion;
+  const dem::LiggghtsDeck deck = dem::liggghts_deck(c, opt);
+  std::error_code ec;
+  std::filesystem::create_directories(o.dir, ec);
+  if (ec) throw FileError("cannot create output folder '" + o.dir + "': " + ec.message());
+  const std::filesystem::path dir = o.dir;
+  write_file_atomic(dir / dem::kLiggghtsConeStl, deck.cone_stl);
+  write_file_atomic(dir / dem::kLiggghtsInput, deck.input);
+  std::cout << "wrote " << (dir / dem::kLiggghtsInput).string() << " and "
+            << (dir / dem::kLiggghtsConeStl).string() << " (" << deck.inserted
+            << " grains inserted, " << deck.penetration_steps << " cone steps)\n"
+            << "run: cd " << dir.string() << " && mpirun -np N liggghts -in " << dem::kLiggghtsInput
+            << "\nforce output: " << (dir / dem::kLiggghtsForceFile).string() << "\ndifferences:\n";
+  for (const auto& n : deck.notes) std::cout << "  - " << n << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+NestedCommand add_dem_export_liggghts(CLI::App& dem) {
+  auto* sub = dem.add_subcommand("export-liggghts",
+                                 "write the case as a LIGGGHTS input deck (in.granpen, cone.stl)");
+  auto o = std::make_shared<ExportOptions>();
+  sub->add_option("case", o->case_file, "DEM case TOML (docs/dem-case.md)")->required();
+  sub->add_option("dir", o->dir, "output folder (created if missing)")->required();
+  sub->add_option("--segments", o->segments, "STL facets around the cone axis (8-4096)");
+  sub->add_flag("--drop-cohesion", o->drop_cohesion,
+                "export a wet case (C > 0) as its dry run (LIGGGHTS has no Eq. (6) bond)");
+  add_quantity(sub, "--depth", o->depth, kStopDepth);
+  return {sub, [o] { return run_export(*o); }};
+}
+
+}  // namespace granpen::app
