@@ -349,7 +349,7 @@ void System::fill_pair_constants() {
   pair_c_.swap(out);
 }
 
-template <RollingModel R, bool Twist, bool Bond>
+template <RollingModel R, bool Twist, bool Bond, bool Record>
 void System::pair_rows(std::size_t t, std::size_t& bad) {
   // Runs inside the step's parallel region (orphaned work-sharing loop).
   const std::size_t n = p_.size();
@@ -371,6 +371,11 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
   const std::uint32_t* __restrict nj = nbr_j_.data();
   double* __restrict hist = hist_.data();
   const double max_ov = cfg_.max_overlap;
+  std::vector<ContactRecord>* rec = nullptr;
+  if constexpr (Record) {
+    rec = &rec_pair_[t];
+    rec->clear();
+  }
   {
     double* __restrict f = thread_buf_[t].data();  // zeroed by the previous wall pass
 #pragma omp for schedule(static)
@@ -399,6 +404,8 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
               const double fb = bond_force(m.bond, rsum, r - rsum, vn, h[Layout::kOffBond]);
               if (fb > 0.0) {
                 const Vec3 fc = nrm * (-fb);
+                if constexpr (Record)
+                  rec->push_back({static_cast<std::uint32_t>(i), j, fc, xi - nrm * (0.5 * (r + ri - rj))});
                 fi += fc;
                 f[kForceComponents * j + 0] -= fc.x;
                 f[kForceComponents * j + 1] -= fc.y;
@@ -453,6 +460,7 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
           const double fb = bond_force(m.bond, rsum, -delta, vn, h[Layout::kOffBond]);
           force -= nrm * fb;
         }
+        if constexpr (Record) rec->push_back({static_cast<std::uint32_t>(i), j, force, xi - nrm * cri});
         fi += force;
         ti += tq_i;
         double* fj = f + kForceComponents * j;
@@ -466,7 +474,7 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
   }
 }
 
-template <RollingModel R, bool Twist, bool Kick>
+template <RollingModel R, bool Twist, bool Kick, bool Record>
 void System::wall_rows(std::size_t t, std::size_t& bad, std::size_t& bad_speed) {
   // Runs inside the step's parallel region: sums the per-thread pair buffers (and zeroes them
   // for the next pass), adds gravity, floor and cone, and with Kick the second half kick.
@@ -483,6 +491,11 @@ void System::wall_rows(std::size_t t, std::size_t& bad, std::size_t& bad_speed) 
   const double disk_r2 = cfg_.floor_radius * cfg_.floor_radius;
   constexpr double kMaxSpeed2 = kMaxSpeed * kMaxSpeed;
   const double max_ov = cfg_.max_overlap;
+  std::vector<ContactRecord>* rec = nullptr;
+  if constexpr (Record) {
+    rec = &rec_wall_[t];
+    rec->clear();
+  }
 
   // One wall contact (floor or cone) of particle i: normal `nrm` from the wall to the centre,
   // overlap `delta`, lever from the centre to the contact point, wall velocity `vw`.
@@ -553,6 +566,9 @@ void System::wall_rows(std::size_t t, std::size_t& bad, std::size_t& bad_speed) 
         if (delta > max_ov * ri) bad = std::min(bad, i);
         Vec3 fw, tw;
         wall_contact(i, hf, nf, delta, df, Vec3{}, m.mu_floor, fw, tw);
+        if constexpr (Record)
+          rec->push_back({static_cast<std::uint32_t>(i), ContactRecord::kFloor, fw,
+                          Vec3{p_.x[i], p_.y[i], p_.z[i]} - nf * df});
         f += fw;
         tq += tw;
       } else if (hf[0] != 0.0 || hf[1] != 0.0 || hf[2] != 0.0) {
@@ -576,6 +592,9 @@ void System::wall_rows(std::size_t t, std::size_t& bad, std::size_t& bad_speed) 
             if (delta > max_ov * ri) bad = std::min(bad, i);
             Vec3 fw, tw;
             wall_contact(i, hc, cd.normal, delta, cd.distance, cone.velocity, m.mu_cone, fw, tw);
+            if constexpr (Record)
+              rec->push_back({static_cast<std::uint32_t>(i), ContactRecord::kCone, fw,
+                              xi - cd.normal * cd.distance});
             f += fw;
             tq += tw;
             cf -= fw;
@@ -601,7 +620,7 @@ void System::wall_rows(std::size_t t, std::size_t& bad, std::size_t& bad_speed) 
   }
 }
 
-template <RollingModel R, bool Twist, bool Bond, bool Kick>
+template <RollingModel R, bool Twist, bool Bond, bool Kick, bool Record>
 void System::force_pass() {
   // One parallel region: pair forces into per-thread buffers, barrier, then per particle the
   // buffer sum, gravity, walls, cone and (Kick) the second half kick of velocity Verlet.
@@ -617,13 +636,17 @@ void System::force_pass() {
   for (auto& b : thread_buf_)
     if (b.size() != n * kForceComponents) b.assign(n * kForceComponents, 0.0);
   if (slots_.size() != nt) slots_.resize(nt);
+  if constexpr (Record) {
+    rec_pair_.resize(nt);
+    rec_wall_.resize(nt);
+  }
 #pragma omp parallel num_threads(cfg_.threads)
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
     std::size_t bad_pair = kNone, bad_wall = kNone, bad_speed = kNone;
-    pair_rows<R, Twist, Bond>(t, bad_pair);  // ends with the loop's implicit barrier
-    wall_rows<R, Twist, Kick>(t, bad_wall, bad_speed);
+    pair_rows<R, Twist, Bond, Record>(t, bad_pair);  // ends with the loop's implicit barrier
+    wall_rows<R, Twist, Kick, Record>(t, bad_wall, bad_speed);
     slots_[t].bad_pair = bad_pair;
     slots_[t].bad_wall = bad_wall;
     slots_[t].bad_speed = bad_speed;
@@ -642,6 +665,11 @@ void System::force_pass() {
     cone_->force = cf;
     cone_->torque = ct;
   }
+  if constexpr (Record) {
+    contacts_.clear();
+    for (const auto* part : {&rec_pair_, &rec_wall_})
+      for (const auto& r : *part) contacts_.insert(contacts_.end(), r.begin(), r.end());
+  }
   if (bad_pair != std::numeric_limits<std::size_t>::max())
     diverged(bad_pair, "overlap beyond " + format_number(cfg_.max_overlap) + " of the smaller radius");
   if (bad_wall != std::numeric_limits<std::size_t>::max())
@@ -659,7 +687,8 @@ void System::dispatch_forces() {
     constexpr RollingModel R = decltype(rolling_tag)::value;
     constexpr bool T = decltype(twist_tag)::value;
     constexpr bool B = decltype(bond_tag)::value;
-    force_pass<R, T, B, Kick>();
+    if (record_) force_pass<R, T, B, Kick, true>();
+    else force_pass<R, T, B, Kick, false>();
   };
   using RN = std::integral_constant<RollingModel, RollingModel::kNone>;
   using RJ = std::integral_constant<RollingModel, RollingModel::kJiang>;

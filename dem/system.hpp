@@ -45,6 +45,16 @@ struct SystemConfig {
   int threads = 1;
 };
 
+/// One contact of the last force evaluation made with recording on.
+struct ContactRecord {
+  static constexpr std::uint32_t kFloor = 0xFFFFFFFFu;  // j for a floor contact
+  static constexpr std::uint32_t kCone = 0xFFFFFFFEu;   // j for a cone contact
+  std::uint32_t i = 0;   // particle index (current order; Particles::id gives the identity)
+  std::uint32_t j = 0;   // the other particle's index, or kFloor / kCone
+  Vec3 force_on_i;       // total contact force on i: normal + tangential + bond [N]
+  Vec3 point;            // contact point [m], on i's side of any periodic boundary
+};
+
 /// The moving cone and the force the layer exerts on it.
 struct ConeState {
   ConeGeometry geometry;
@@ -69,6 +79,16 @@ class System {
   void step();
   /// Forces for the current state (done by the constructor; needed after edits).
   void compute_forces();
+
+  /// While on, every force evaluation (step(), compute_forces()) records its contacts; off by default.
+  /// Recording is a separate instantiation of the force pass: no cost per contact when off.
+  /// Records are ordered: pair contacts by (i, list order of j), then floor and cone contacts
+  /// by i (floor before cone for the same i); for a pair only the record with i < j (index
+  /// order) is written: the force on j is -force_on_i. A bridge of Eq. (6) that still pulls
+  /// after separation is a record too (its point: the middle of the gap on the line of centres).
+  void set_record_contacts(bool on) { record_ = on; }
+  /// The contacts of the last force evaluation made with recording on (empty if none).
+  [[nodiscard]] const std::vector<ContactRecord>& contacts() const { return contacts_; }
 
   /// Appends grains (at the given positions and velocities); their forces start as gravity
   /// alone and the neighbour list is rebuilt at the next step (e.g. pouring a pile).
@@ -102,11 +122,11 @@ class System {
   void deserialize(const std::string& in, std::size_t& pos);
 
  private:
-  template <RollingModel R, bool Twist, bool Bond>
+  template <RollingModel R, bool Twist, bool Bond, bool Record>
   void pair_rows(std::size_t thread, std::size_t& bad);
-  template <RollingModel R, bool Twist, bool Kick>
+  template <RollingModel R, bool Twist, bool Kick, bool Record>
   void wall_rows(std::size_t thread, std::size_t& bad, std::size_t& bad_speed);
-  template <RollingModel R, bool Twist, bool Bond, bool Kick>
+  template <RollingModel R, bool Twist, bool Bond, bool Kick, bool Record>
   void force_pass();
   template <bool Kick>
   void dispatch_forces();
@@ -149,6 +169,11 @@ class System {
   };
   std::vector<ThreadSlot> slots_;
   bool force_rebuild_ = true;
+  // Contact recording (set_record_contacts): per-thread pair and wall records, concatenated in
+  // thread order (static schedule: row order) into contacts_ after each recorded pass.
+  bool record_ = false;
+  std::vector<ContactRecord> contacts_;
+  std::vector<std::vector<ContactRecord>> rec_pair_, rec_wall_;
 };
 
 template <class Pred>
