@@ -37,6 +37,18 @@ constexpr double kCoarseBracket = 0.02;
 constexpr double kDegenerateArea = 1e-10;
 // Wall friction equal to phi within this (rad): the wall is a characteristic (fully rough).
 constexpr double kRoughTol = 1e-12;
+// Rough flat base (curved trapped zone): the fan angle psi_F at the edge is found so that the
+// last fan ray meets the axis with psi = pi/2, to within kFanPsiTol rad (bracketing, then at
+// most kMaxFanIterations regula falsi steps).
+constexpr double kFanPsiTol = 1e-10;
+constexpr int kMaxFanIterations = 60;
+constexpr double kFanPsiStep = 2.0 * kPi / 180.0;        // first bracket step, no coarse net
+constexpr double kFanPsiCoarseStep = 0.1 * kPi / 180.0;  // ... from a coarse net's psi_F
+// A net whose last fan ray misses psi = pi/2 on the axis by more than this is refused.
+constexpr double kFanPsiAccept = 1e-7;
+constexpr int kMaxFanScanSteps = 60;
+// Self-weight N_gamma of the rough strip: lambda = 0.4, 0.2, 0.1 (see self_weight_n_gamma).
+constexpr double kRoughStripLambda0 = 0.4;
 
 // Constants of the characteristic relations for one problem.
 struct Ctx {
@@ -44,7 +56,12 @@ struct Ctx {
   double m;  // 0 plane strain, 1 axial symmetry
   // Wall (intruder surface) through the edge O = (a, 0), direction towards the axis.
   double wall_theta, wall_psi, wall_dr, wall_dz;
-  bool wall_on_ray;  // the wall is the last ray of the fan (rough base, stagnant zone)
+  bool wall_on_ray;  // the wall is a straight last ray of the fan (stagnant zone, delta = phi)
+  // Rough flat base: the last fan ray is the curved boundary of the rigid trapped zone, a
+  // beta-line from the edge with both relations, meeting the axis at psi = pi/2 (section 3 of
+  // docs/theory/slip-line.md); its fan angle psi_F is an unknown of the net.
+  bool trapped;
+  bool fan_ends_net() const { return wall_on_ray || trapped; }
 };
 
 // Radius of Mohr's circle, s sin(phi) (phi > 0) or c (Tresca).
@@ -149,12 +166,21 @@ Ctx make_ctx(const Problem& p) {
     }
     k.wall_psi = p.half_angle + omega;
     k.wall_on_ray = std::abs(delta - p.phi) < kRoughTol && delta > 0.0;
-  } else if (p.geometry == Geometry::kCone || p.base == Base::kRough) {
-    // Rigid cone (wedge) of half-angle beta = mu whose face is a beta-line with psi = pi/2:
-    // the paper's stagnant zone (Fig. 12b) and the trapped zone under a rough base.
+  } else if (p.geometry == Geometry::kCone ||
+             (p.base == Base::kRough && p.geometry == Geometry::kCircle)) {
+    // Rigid cone of half-angle beta = mu whose face is a beta-line with psi = pi/2: the paper's
+    // stagnant zone (Fig. 12b), a given straight geometry (only the alpha-relation holds on it).
+    // The rough circle keeps this straight trapped cone as an approximation: the curved
+    // construction below does not close there (the axis repels, section 3 of slip-line.md).
     k.wall_theta = beta;
     k.wall_psi = kHalfPi;
     k.wall_on_ray = true;
+  } else if (p.base == Base::kRough) {
+    // Rough flat strip: curved trapped zone. psi_F starts at pi/2 (exact for the weightless strip,
+    // where the boundary is Prandtl's straight wedge face of half-angle mu).
+    k.wall_theta = beta;
+    k.wall_psi = kHalfPi;
+    k.trapped = true;
   } else {
     k.wall_theta = kHalfPi;  // smooth flat base: sigma_1 vertical
     k.wall_psi = kHalfPi;
@@ -173,9 +199,10 @@ struct Builder {
   std::size_t N, M;
   std::vector<Node> nodes;
   std::vector<std::size_t> passive, fan, active;  // index tables
+  double fan_psi;  // psi of the last fan ray at the edge O
 
   Builder(const Problem& prob, const Ctx& ctx)
-      : p(prob), k(ctx), N(prob.n), M(std::max<std::size_t>(4, prob.n)) {}
+      : p(prob), k(ctx), N(prob.n), M(std::max<std::size_t>(4, prob.n)), fan_psi(ctx.wall_psi) {}
 
   std::size_t& X(std::size_t kk, std::size_t i) { return passive[i * (N + 1) + kk]; }
   std::size_t& Y(std::size_t l, std::size_t i) { return fan[l * (N + 1) + i]; }
@@ -197,7 +224,7 @@ struct Builder {
     nodes.clear();
     passive.assign((N + 1) * (N + 1), 0);
     fan.assign((M + 1) * (N + 1), 0);
-    active.assign(k.wall_on_ray ? 0 : (N + 1) * (N + 1), 0);
+    active.assign(k.fan_ends_net() ? 0 : (N + 1) * (N + 1), 0);
     const double X0 = surface_X();
     for (std::size_t i = 0; i <= N; ++i) {
       const double xi = std::pow(static_cast<double>(i) / static_cast<double>(N), p.grading);
@@ -209,7 +236,7 @@ struct Builder {
     // Centred fan at O: s = s0 exp(2 tan(phi) psi) exactly (dr = dz = 0 there).
     for (std::size_t i = 0; i <= N; ++i) Y(0, i) = X(0, i);
     for (std::size_t l = 1; l <= M; ++l) {
-      const double psi = k.wall_psi * static_cast<double>(l) / static_cast<double>(M);
+      const double psi = fan_psi * static_cast<double>(l) / static_cast<double>(M);
       Y(l, 0) = add({k.a, 0.0, psi, X0 + k.k * psi, Region::kFan});
       const bool last_on_wall = k.wall_on_ray && l == M;
       for (std::size_t i = 1; i <= N; ++i) {
@@ -219,7 +246,7 @@ struct Builder {
           Y(l, i) = add(interior(k, nodes[Y(l - 1, i)], nodes[Y(l, i - 1)], Region::kFan));
       }
     }
-    if (!k.wall_on_ray) {
+    if (!k.fan_ends_net()) {
       for (std::size_t i = 0; i <= N; ++i) W(i, 0) = Y(M, i);
       for (std::size_t i = 1; i <= N; ++i) {
         for (std::size_t j = 1; j < i; ++j)
@@ -238,7 +265,7 @@ struct Builder {
     return nodes[last].r;
   }
 
-  std::size_t wall_node(std::size_t i) { return k.wall_on_ray ? Y(M, i) : W(i, i); }
+  std::size_t wall_node(std::size_t i) { return k.fan_ends_net() ? Y(M, i) : W(i, i); }
 
   std::vector<Cell> cells() {
     std::vector<Cell> out;
@@ -267,7 +294,7 @@ struct Builder {
     for (std::size_t l = 0; l < M; ++l)
       for (std::size_t i = 0; i < N; ++i)
         quad(Y(l, i), Y(l + 1, i), Y(l + 1, i + 1), Y(l, i + 1), Region::kFan);
-    if (!k.wall_on_ray)
+    if (!k.fan_ends_net())
       for (std::size_t i = 1; i <= N; ++i)
         for (std::size_t j = 0; j < i; ++j) {
           if (j + 1 <= i - 1)
@@ -319,6 +346,170 @@ FoldReport detect_folds(const std::vector<Node>& nodes, const std::vector<Cell>&
   }
   rep.folded = rep.inverted_cells > 0;
   return rep;
+}
+
+// Extent d at which the last alpha-line of the builder's net (at its current fan angle) lands
+// on the axis: bracketed around d0 (+-width, widened as needed), then Illinois regula falsi.
+// The builder's nodes are left at the returned d.
+double find_extent(Builder& b, double d0, double width, std::size_t& iterations,
+                   bool* landed = nullptr) {
+  const double a = b.k.a;
+  auto f = [&](double d) { return b.build(d); };
+  double lo = (1.0 - width) * d0, hi = (1.0 + width) * d0;
+  double flo = f(lo), fhi = f(hi);
+  iterations += 2;
+  for (int s = 0; s < kMaxBracketSteps && !(flo > 0.0); ++s, ++iterations) {
+    lo *= 0.75;
+    flo = f(lo);
+  }
+  for (int s = 0; s < kMaxBracketSteps && fhi > 0.0; ++s, ++iterations) {
+    hi *= 1.5;
+    fhi = f(hi);
+  }
+  if (!(flo > 0.0) || fhi > 0.0)
+    throw ComputeError("slip-line net: the free-surface extent could not be bracketed (the last "
+                       "alpha-line never lands on the axis)");
+  // Illinois regula falsi on [lo, hi]; plain bisection while f(hi) is not finite.
+  double d = lo, fd = flo;
+  int side = 0;
+  for (int it = 0; it < kMaxExtentIterations; ++it, ++iterations) {
+    d = std::isfinite(fhi) ? (lo * fhi - hi * flo) / (fhi - flo) : 0.5 * (lo + hi);
+    if (!(d > lo && d < hi)) d = 0.5 * (lo + hi);
+    fd = f(d);
+    if (std::isfinite(fd) && std::abs(fd) <= kExtentTol * a) break;
+    if (fd > 0.0) {
+      lo = d;
+      flo = fd;
+      if (side == +1) fhi *= 0.5;
+      side = +1;
+    } else {
+      hi = d;
+      fhi = fd;
+      if (side == -1) flo *= 0.5;
+      side = -1;
+    }
+    if (hi - lo <= kExtentTol * a) break;
+  }
+  if (!std::isfinite(fd) || std::abs(fd) > 1e3 * kExtentTol * a) {
+    fd = f(lo);
+    d = lo;
+  }
+  if (landed) *landed = std::isfinite(fd) && std::abs(fd) <= 1e3 * kExtentTol * a;
+  return d;
+}
+
+// The net of one problem: extent and (rough flat base) fan angle, nodes left in the builder.
+struct NetRoot {
+  double extent = 0.0;
+  double fan_psi = 0.0;
+  std::size_t iterations = 0;
+};
+
+NetRoot find_net(const Problem& problem, const Ctx& k, Builder& b) {
+  const double a = problem.radius;
+  // Initial guess: the extent (and fan angle) of a coarse net (they converge like the load,
+  // O(1/n^2)), or for a coarse net itself the planar Prandtl net reaching the axis, extent
+  // 2 rho1 cos(mu).
+  NetRoot root;
+  double d0 = 0.0, width = 0.0, psi0 = k.wall_psi;
+  if (problem.n > kCoarseN) {
+    Problem coarse = problem;
+    coarse.n = std::max<std::size_t>(kCoarseN, problem.n / kCoarseFactor);
+    Builder cb(coarse, k);
+    const NetRoot c = find_net(coarse, k, cb);
+    d0 = c.extent;
+    psi0 = c.fan_psi;
+    width = kCoarseBracket;
+  } else {
+    const bool straight = k.fan_ends_net();
+    const double ray = straight ? a / std::sin(k.mu) : a / (2.0 * std::sin(k.mu));
+    d0 = 2.0 * std::cos(k.mu) * ray * std::exp(k.wall_psi * k.tan_phi);
+    width = 0.5;
+  }
+  root.fan_psi = psi0;
+  if (!k.trapped) {
+    root.extent = find_extent(b, d0, width, root.iterations);
+    return root;
+  }
+  // Rough flat base: psi_F such that the last fan ray meets the axis at psi = pi/2. The axis
+  // repels: a ray leaving the edge too steeply (psi_F too small) bends down and never reaches
+  // it, one leaving too flat reaches it with psi > pi/2. So g(psi_F) = psi_end - pi/2 is
+  // "low" (< 0, or no landing) below the root and > 0 above it: bracket, then Illinois regula
+  // falsi (bisection while the low end has no landing).
+  struct Eval {
+    double x, g, d;
+    bool landed;
+  };
+  double d = d0;
+  auto eval = [&](double psi_f) {
+    b.fan_psi = psi_f;
+    Eval e{psi_f, 0.0, d, false};
+    try {
+      e.d = find_extent(b, d, kCoarseBracket, root.iterations, &e.landed);
+    } catch (const ComputeError&) {
+      e.landed = false;
+    }
+    if (e.landed) {
+      e.g = b.nodes[b.wall_node(b.N)].psi - kHalfPi;
+      d = e.d;
+    }
+    return e;
+  };
+  auto high = [](const Eval& e) { return e.landed && e.g > 0.0; };
+  const double psi_max = kPi - k.mu;  // the boundary must leave the edge below the base
+  Eval cur = eval(psi0);
+  if (cur.landed && std::abs(cur.g) <= kFanPsiTol) {
+    root.extent = cur.d;
+    root.fan_psi = psi0;
+    return root;
+  }
+  double step = problem.n > kCoarseN ? kFanPsiCoarseStep : kFanPsiStep;
+  Eval lo = cur, hi = cur;
+  // From a coarse net's psi_F the step doubles; without one the scan is linear (a doubling
+  // step overshoots the narrow window of landing rays at small lambda).
+  const double growth = problem.n > kCoarseN ? 2.0 : 1.0;
+  for (int s = 0; s < kMaxFanScanSteps; ++s, step *= growth) {
+    if (high(cur)) {
+      lo = eval(std::max(cur.x - step, 0.0));
+      if (!high(lo)) break;
+      cur = hi = lo;
+    } else {
+      hi = eval(std::min(cur.x + step, psi_max));
+      if (high(hi)) break;
+      if (hi.x >= psi_max) break;
+      cur = lo = hi;
+    }
+  }
+  if (high(lo) || !high(hi))
+    throw ComputeError("slip-line net (rough base): no fan angle at the edge makes the "
+                       "trapped-zone boundary meet the axis at psi = 90 deg below " +
+                       format_number(psi_max / kDegree) + " deg");
+  Eval mid = hi;
+  int side = 0;
+  for (int it = 0; it < kMaxFanIterations; ++it) {
+    double x = lo.landed ? (lo.x * hi.g - hi.x * lo.g) / (hi.g - lo.g) : 0.5 * (lo.x + hi.x);
+    if (!(x > lo.x && x < hi.x)) x = 0.5 * (lo.x + hi.x);
+    mid = eval(x);
+    if (mid.landed && std::abs(mid.g) <= kFanPsiTol) break;
+    if (high(mid)) {
+      hi = mid;
+      if (side == +1 && lo.landed) lo.g *= 0.5;
+      side = +1;
+    } else {
+      lo = mid;
+      if (side == -1) hi.g *= 0.5;
+      side = -1;
+    }
+    if (hi.x - lo.x <= kFanPsiTol) break;
+  }
+  if (!mid.landed || std::abs(mid.g) > kFanPsiAccept)
+    throw ComputeError("slip-line net (rough base): the trapped-zone boundary does not meet the "
+                       "axis at psi = 90 deg (fan angle not found)");
+  const double x1 = mid.x;
+  d = mid.d;
+  root.extent = d;
+  root.fan_psi = x1;
+  return root;
 }
 
 }  // namespace
@@ -400,64 +591,17 @@ Solution solve(const Problem& problem) {
   const Ctx k = make_ctx(problem);
   Builder b(problem, k);
   const double a = problem.radius;
-  // Initial guess: the extent of a coarse net (it converges like the load, O(1/n^2)), or for a
-  // coarse net itself the planar Prandtl net reaching the axis, extent 2 rho1 cos(mu).
-  double d0 = 0.0, width = 0.0;
-  if (problem.n > kCoarseN) {
-    Problem coarse = problem;
-    coarse.n = std::max<std::size_t>(kCoarseN, problem.n / kCoarseFactor);
-    d0 = solve(coarse).extent;
-    width = kCoarseBracket;
-  } else {
-    const double ray = k.wall_on_ray ? a / std::sin(k.mu) : a / (2.0 * std::sin(k.mu));
-    d0 = 2.0 * std::cos(k.mu) * ray * std::exp(k.wall_psi * k.tan_phi);
-    width = 0.5;
-  }
-  auto f = [&](double d) { return b.build(d); };
-  double lo = (1.0 - width) * d0, hi = (1.0 + width) * d0;
-  double flo = f(lo), fhi = f(hi);
-  std::size_t iterations = 2;
-  for (int s = 0; s < kMaxBracketSteps && !(flo > 0.0); ++s, ++iterations) {
-    lo *= 0.75;
-    flo = f(lo);
-  }
-  for (int s = 0; s < kMaxBracketSteps && fhi > 0.0; ++s, ++iterations) {
-    hi *= 1.5;
-    fhi = f(hi);
-  }
-  if (!(flo > 0.0) || fhi > 0.0)
-    throw ComputeError("slip-line net: the free-surface extent could not be bracketed (the last "
-                       "alpha-line never lands on the axis)");
-  // Illinois regula falsi on [lo, hi]; plain bisection while f(hi) is not finite.
-  double d = lo, fd = flo;
-  int side = 0;
-  for (int it = 0; it < kMaxExtentIterations; ++it, ++iterations) {
-    d = std::isfinite(fhi) ? (lo * fhi - hi * flo) / (fhi - flo) : 0.5 * (lo + hi);
-    if (!(d > lo && d < hi)) d = 0.5 * (lo + hi);
-    fd = f(d);
-    if (std::isfinite(fd) && std::abs(fd) <= kExtentTol * a) break;
-    if (fd > 0.0) {
-      lo = d;
-      flo = fd;
-      if (side == +1) fhi *= 0.5;
-      side = +1;
-    } else {
-      hi = d;
-      fhi = fd;
-      if (side == -1) flo *= 0.5;
-      side = -1;
-    }
-    if (hi - lo <= kExtentTol * a) break;
-  }
-  if (!std::isfinite(fd) || std::abs(fd) > 1e3 * kExtentTol * a) fd = f(lo), d = lo;
+  const NetRoot root = find_net(problem, k, b);
 
   Solution sol;
   sol.problem = problem;
-  sol.extent = d;
-  sol.extent_iterations = iterations;
+  sol.extent = root.extent;
+  sol.extent_iterations = root.iterations;
   sol.wall_half_angle = k.wall_theta;
-  sol.wall_psi = k.wall_psi;
-  sol.stagnant_zone = k.wall_on_ray;
+  sol.wall_psi = root.fan_psi;
+  sol.fan_angle = root.fan_psi;
+  sol.stagnant_zone = k.fan_ends_net();
+  sol.curved_trapped_zone = k.trapped;
   sol.cells = b.cells();
   const double n2 = static_cast<double>(problem.n * problem.n);
   sol.fold = detect_folds(b.nodes, sol.cells, kDegenerateArea * a * a / n2);
@@ -465,44 +609,65 @@ Solution solve(const Problem& problem) {
   for (std::size_t i = 0; i <= b.N; ++i) sol.wall_nodes.push_back(b.wall_node(i));
   for (std::size_t kk = b.N + 1; kk-- > 0;) sol.outer_alpha.push_back(b.X(kk, b.N));
   for (std::size_t l = 1; l <= b.M; ++l) sol.outer_alpha.push_back(b.Y(l, b.N));
-  if (!k.wall_on_ray)
+  if (!k.fan_ends_net())
     for (std::size_t j = 1; j <= b.N; ++j) sol.outer_alpha.push_back(b.W(b.N, j));
-  sol.region_boundaries.resize(k.wall_on_ray ? 1 : 2);
+  sol.region_boundaries.resize(k.fan_ends_net() ? 1 : 2);
   for (std::size_t i = 0; i <= b.N; ++i) sol.region_boundaries[0].push_back(b.X(0, i));
-  if (!k.wall_on_ray)
+  if (!k.fan_ends_net())
     for (std::size_t i = 0; i <= b.N; ++i) sol.region_boundaries[1].push_back(b.Y(b.M, i));
   sol.nodes = std::move(b.nodes);
 
-  // Load on the wall: F = int (sigma_z + tau_rz cot Theta_w) w(r) dr, w = 2 pi r or 1.
+  // Load on the loaded surface (base, cone face, or rigid-zone boundary) traversed from the edge
+  // O to the axis: F = int (tau_rz dz - sigma_z dr) w(r), w = 2 pi r or 1 (the vertical
+  // equilibrium of the intruder, or of the rigid zone with it; outward normal (dz, -dr)/ds).
+  // On a straight wall this is int (sigma_z + tau_rz cot Theta_w) w |dr|.
   const bool axi = problem.geometry != Geometry::kStrip;
-  const double cot_w = std::cos(k.wall_theta) / std::sin(k.wall_theta);
-  std::vector<double> load;
-  for (std::size_t idx : sol.wall_nodes) {
-    const Node& node = sol.nodes[idx];
+  const std::size_t nw = sol.wall_nodes.size();
+  std::vector<double> sz_w(nw), tz_w(nw);
+  for (std::size_t i = 0; i < nw; ++i) {
+    const Node& node = sol.nodes[sol.wall_nodes[i]];
     const Stress st = stress_at(problem, node);
+    // Local half-angle of the surface: the wall's, or on the curved trapped boundary (a
+    // beta-line, direction psi + mu = pi/2 + Theta) the characteristic's own.
+    const double theta = k.trapped ? node.psi + k.mu - kHalfPi : k.wall_theta;
     WallPoint w;
     w.r = node.r;
     w.z = node.z;
-    const double rel = 2.0 * (node.psi - k.wall_theta);
+    const double rel = 2.0 * (node.psi - theta);
     const double radius_mohr = circle_radius(k, node.X);
     w.sigma_n = st.p + radius_mohr * std::cos(rel);
     w.tau = radius_mohr * std::sin(rel);
     w.sigma_z = st.sigma_z;
     w.tau_rz = st.tau_rz;
     sol.wall.push_back(w);
-    load.push_back((st.sigma_z + st.tau_rz * cot_w) * (axi ? 2.0 * kPi * node.r : 1.0));
+    const double weight = axi ? 2.0 * kPi * node.r : 1.0;
+    sz_w[i] = st.sigma_z * weight;
+    tz_w[i] = st.tau_rz * weight;
   }
   double F = 0.0;
-  for (std::size_t i = 1; i < sol.wall.size(); ++i)
-    F += 0.5 * (load[i] + load[i - 1]) * std::abs(sol.wall[i].r - sol.wall[i - 1].r);
+  for (std::size_t i = 1; i < nw; ++i) {
+    const double dr = sol.wall[i].r - sol.wall[i - 1].r, dz = sol.wall[i].z - sol.wall[i - 1].z;
+    F += 0.5 * ((tz_w[i] + tz_w[i - 1]) * dz - (sz_w[i] + sz_w[i - 1]) * dr);
+  }
   if (!axi) F *= 2.0;  // both halves of the strip
   // A rigid zone moving with the intruder carries its own weight: F = F_faces - W.
-  if (k.wall_on_ray && problem.unit_weight > 0.0) {
-    const double h_zone = a / std::tan(k.wall_theta);
-    const double h_cone =
-        problem.geometry == Geometry::kCone ? a / std::tan(problem.half_angle) : 0.0;
-    sol.rigid_zone_weight = problem.unit_weight * (axi ? kPi * a * a * (h_zone - h_cone) / 3.0
-                                                       : a * (h_zone - h_cone));
+  if (k.fan_ends_net() && problem.unit_weight > 0.0) {
+    double volume = 0.0;  // of the rigid zone above the loaded surface, below z = 0
+    if (k.trapped) {
+      // Polygon through the boundary nodes; per segment int r^m z dr exactly (Simpson).
+      for (std::size_t i = 1; i < nw; ++i) {
+        const WallPoint &u = sol.wall[i - 1], &v = sol.wall[i];
+        const double h = u.r - v.r, rm = 0.5 * (u.r + v.r), zm = 0.5 * (u.z + v.z);
+        volume += axi ? 2.0 * kPi * h * (u.r * u.z + 4.0 * rm * zm + v.r * v.z) / 6.0
+                      : h * 0.5 * (u.z + v.z);
+      }
+    } else {
+      const double h_zone = a / std::tan(k.wall_theta);
+      const double h_cone =
+          problem.geometry == Geometry::kCone ? a / std::tan(problem.half_angle) : 0.0;
+      volume = axi ? kPi * a * a * (h_zone - h_cone) / 3.0 : 0.5 * a * (h_zone - h_cone);
+    }
+    sol.rigid_zone_weight = problem.unit_weight * volume * (axi ? 1.0 : 2.0);
     F -= sol.rigid_zone_weight;
   }
   sol.force = F;
@@ -558,6 +723,10 @@ SelfWeight self_weight_n_gamma(const Problem& problem, double lambda0) {
     throw InputError("self-weight N_gamma needs a unit weight gamma > 0");
   if (problem.phi <= 0.0) throw InputError("self-weight N_gamma needs phi > 0 (Tresca: N_gamma = 0)");
   SelfWeight sw;
+  // The rough strip's curved trapped zone exists only down to lambda ~ 0.08 at phi = 30 deg
+  // (below it the fan angle would exceed 180 deg - mu): it is extrapolated from larger lambda.
+  if (problem.base == Base::kRough && problem.geometry == Geometry::kStrip)
+    lambda0 = std::max(lambda0, kRoughStripLambda0);
   Problem p = problem;
   p.cohesion = 0.0;
   p.grading = std::max(problem.grading, 2.0);

@@ -94,9 +94,14 @@ struct Solution {
   std::vector<std::size_t> outer_alpha;    // the last alpha-line, from the surface to the axis
   std::vector<std::vector<std::size_t>> region_boundaries;  // passive|fan, fan|active beta-lines
   std::vector<WallPoint> wall;
-  double wall_half_angle = 0.0;  // half-angle of the loaded surface (pi/2 flat, beta stagnant)
-  double wall_psi = 0.0;         // psi prescribed on it
-  bool stagnant_zone = false;    // the load acts through a rigid cone of half-angle beta
+  double wall_half_angle = 0.0;  // half-angle of the loaded surface (pi/2 flat, beta stagnant;
+                                 // rough flat base: mu, the weightless-strip value, for reference)
+  double wall_psi = 0.0;         // psi prescribed on it (rough flat base: the fan angle)
+  bool stagnant_zone = false;    // the load acts through a rigid zone (cone/wedge or trapped)
+  // Rough flat base: the rigid trapped zone is bounded by the curved last fan ray (a beta-line
+  // from the edge meeting the axis at psi = pi/2), not by a straight wedge.
+  bool curved_trapped_zone = false;
+  double fan_angle = 0.0;        // psi of the last fan ray at the edge [rad]
   double extent = 0.0;           // plastic zone on the free surface: r in [a, a + extent] [m]
   double force = 0.0;            // vertical force [N] (strip: per unit length, both halves) [N/m]
   double rigid_zone_weight = 0.0;  // weight of the rigid trapped/stagnant zone subtracted [N]
