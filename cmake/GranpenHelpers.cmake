@@ -1,5 +1,16 @@
 # Shared build settings for granpen targets.
 
+# ThreadSanitizer build (scripts/tsan, docs/reliability.md): clang with LLVM's libomp, so that the
+# OpenMP runtime's synchronisation is seen through its Archer tool (OMP_TOOL_LIBRARIES).
+option(GRANPEN_TSAN "Build with ThreadSanitizer (clang + libomp; see scripts/tsan)" OFF)
+if(GRANPEN_TSAN AND GRANPEN_SANITIZE)
+  message(FATAL_ERROR "GRANPEN_TSAN and GRANPEN_SANITIZE (ASan) cannot be combined")
+endif()
+if(GRANPEN_TSAN AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "GRANPEN_TSAN needs clang with libomp (CC=clang CXX=clang++): GCC's libgomp "
+                      "is not instrumented and every OpenMP barrier would be reported as a race")
+endif()
+
 # Warnings (and -Werror in CI) plus the opt-in sanitizer build, applied to every granpen target.
 function(granpen_target_defaults target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -11,6 +22,10 @@ function(granpen_target_defaults target)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
                            -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+  if(GRANPEN_TSAN)
+    target_compile_options(${target} PRIVATE -fsanitize=thread -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=thread)
   endif()
 endfunction()
 
