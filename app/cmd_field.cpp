@@ -163,6 +163,8 @@ int run(FieldOptions o) {
   js["version"] = kVersion;
   std::vector<std::string_view> cites{"sokolovskii1965", "prandtl1920", "reissner1924"};
   if (!strip) cites.push_back("shield1955");
+  // eason1960 (rough circle) is in docs/references.bib but not in core's citation registry.
+  if (problem.base == slipline::Base::kRough) cites.push_back("martin2005");
   if (problem.geometry == slipline::Geometry::kCone) cites.push_back("iikawa2024");
   js["inputs"] = {{"geometry", o.geometry.empty() ? "circle" : o.geometry},
                   {"base", o.base.empty() ? "smooth" : o.base},
@@ -200,9 +202,13 @@ int run(FieldOptions o) {
                                                              : (o.base.empty() ? "smooth" : o.base) + std::string(" base"))
             << ", phi = " << problem.phi / kDegree
             << " deg, n = " << problem.n << "\n";
-  if (sol.stagnant_zone)
+  if (sol.curved_trapped_zone)
+    std::cout << "  load acts through a rigid trapped zone bounded by a curved characteristic "
+                 "(fan angle at the edge "
+              << sol.fan_angle / kDegree << " deg)\n";
+  else if (sol.stagnant_zone)
     std::cout << "  load acts through a rigid cone of half-angle "
-              << sol.wall_half_angle / kDegree << " deg (stagnant / trapped zone)\n";
+              << sol.wall_half_angle / kDegree << " deg (stagnant zone)\n";
   std::cout << "  average pressure " << sol.average_pressure << " Pa, force " << sol.force
             << (strip ? " N/m" : " N") << ", B = " << sol.B << " m\n"
             << "  N_q = " << bf.N_q << ", N_c = " << bf.N_c;
@@ -222,6 +228,8 @@ int run(FieldOptions o) {
   js["extent_m"] = sol.extent;
   js["rigid_zone"] = sol.stagnant_zone;
   js["rigid_zone_weight_N"] = sol.rigid_zone_weight;
+  js["curved_trapped_zone"] = sol.curved_trapped_zone;
+  js["fan_angle_deg"] = sol.fan_angle / kDegree;
   js["wall_half_angle_deg"] = sol.wall_half_angle / kDegree;
   js["wall_psi_deg"] = sol.wall_psi / kDegree;
   js["folded"] = sol.fold.folded;

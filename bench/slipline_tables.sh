@@ -24,6 +24,7 @@ run "strip rough Tresca N_c" --geometry strip --base rough --phi 0 --cohesion 1 
 run "strip smooth phi=30 N_q" --geometry strip --phi 30deg --surcharge 1 --radius 1 --n "$N"
 run "circle smooth Tresca N_c" --geometry circle --phi 0 --cohesion 1 --radius 1 --n "$N" --convergence
 run "circle rough Tresca N_c" --geometry circle --base rough --phi 0 --cohesion 1 --radius 1 --n "$N" --convergence
+run "strip rough phi=30 lambda=1 (q=1, gamma B=1) N_gamma(lambda)" --geometry strip --base rough --phi 30deg --surcharge 1 --unit-weight 0.5 --radius 1 --n "$N" --convergence
 for phi in 10 20 30; do
   run "circle smooth phi=$phi N_q" --geometry circle --phi ${phi}deg --surcharge 1 --radius 1 --n "$N" --convergence
   run "circle rough phi=$phi N_q" --geometry circle --base rough --phi ${phi}deg --surcharge 1 --radius 1 --n "$N" --convergence

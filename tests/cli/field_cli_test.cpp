@@ -122,3 +122,23 @@ TEST(FieldCli, FrozenNetMatchesClosedForm) {
   EXPECT_TRUE(js.contains("wgmalt_link"));
   EXPECT_LT(js["wgmalt_link"]["K_phi_ratio"].get<double>(), 1.0);
 }
+
+// Rough strip with weight: the curved trapped zone (fan angle beyond 90 deg) is in the JSON, the
+// net exports, and the rigid zone's weight is reported.
+TEST(FieldCli, RoughStripCurvedTrappedZone) {
+  const auto dir = scratch_dir("field_rough_strip");
+  const auto r = run_granpen(
+      "field --geometry strip --base rough --phi 30deg --surcharge 1kPa --unit-weight 1kN/m3 "
+      "--radius 1 --n 16 --json r.json --out-vtu net.vtu",
+      dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("curved characteristic"));
+  const auto js = read_json(dir / "r.json");
+  EXPECT_TRUE(js["curved_trapped_zone"].get<bool>());
+  EXPECT_TRUE(js["rigid_zone"].get<bool>());
+  EXPECT_GT(js["fan_angle_deg"].get<double>(), 100.0);
+  EXPECT_LT(js["fan_angle_deg"].get<double>(), 150.0);
+  EXPECT_GT(js["rigid_zone_weight_N"].get<double>(), 0.0);
+  EXPECT_FALSE(js["folded"].get<bool>());
+  EXPECT_TRUE(std::filesystem::exists(dir / "net.vtu"));
+}
