@@ -1,5 +1,6 @@
 // Slip-line solver timings: the weightless circular punch (the issue asks for n = 200 in well
-// under a second), the strip, a stagnant-zone cone, and the triangulation of the net.
+// under a second), the strip, the rough strip with weight, a stagnant-zone cone, and the
+// triangulation of the net.
 // Run: build/bin/bench_slipline   (figures go to docs/performance.md, "Slip-line solver").
 #include <benchmark/benchmark.h>
 
@@ -39,6 +40,15 @@ void BM_Strip30(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(sl::solve(p).average_pressure);
 }
 BENCHMARK(BM_Strip30)->Arg(200)->Unit(benchmark::kMillisecond);
+
+// Rough strip with weight (lambda = 1): the curved trapped zone, fan angle as a second unknown.
+void BM_RoughStripWeight(benchmark::State& state) {
+  auto p = punch(sl::Geometry::kStrip, 30.0, static_cast<std::size_t>(state.range(0)));
+  p.base = sl::Base::kRough;
+  p.unit_weight = p.surcharge / (2.0 * p.radius);
+  for (auto _ : state) benchmark::DoNotOptimize(sl::solve(p).average_pressure);
+}
+BENCHMARK(BM_RoughStripWeight)->Arg(200)->Unit(benchmark::kMillisecond);
 
 void BM_ConeStagnant(benchmark::State& state) {
   auto p = punch(sl::Geometry::kCone, 21.0, static_cast<std::size_t>(state.range(0)));
