@@ -38,7 +38,7 @@ const ParamSpec kUnitWeight{"unit_weight", "unit weight gamma", Dimension::kUnit
 const ParamSpec kPsi{"psi", "packing fraction psi", Dimension::kDimensionless, "", Range::open(0.0, 1.0),
                      std::nullopt, "packing fraction (default: measured in the undisturbed layer)"};
 const ParamSpec kProbe{"surface_probe", "surface probe depth", Dimension::kLength, "mm", Range::positive(),
-                       std::nullopt, "depth of the grid row for the surface extent (default 2 w)"};
+                       std::nullopt, "depth of the grid row for the surface extent (default w)"};
 
 struct Options {
   std::string snapshot, out = ".";

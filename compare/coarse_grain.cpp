@@ -262,6 +262,9 @@ CgFields coarse_grain(const dem::Snapshot& s, const CoarseGrainSpec& spec, const
   for (auto* v : {&out.packing_fraction, &out.density, &out.v_r, &out.v_theta, &out.v_z, &out.sigma_rr,
                   &out.sigma_zz, &out.sigma_tt, &out.sigma_rz, &out.kinetic_zz})
     v->assign(n, 0.0);
+  // Points are independent: threads share the sources read-only (results do not depend on
+  // the thread count).
+#pragma omp parallel for schedule(dynamic, 64)
   for (std::size_t k = 0; k < n; ++k) {
     const double r = points[k].r, z = points[k].z;
     double rho = 0.0, nu = 0.0, pr = 0.0, pt = 0.0, pz = 0.0;

@@ -74,10 +74,10 @@ std::vector<mesh::NamedField> dem_fields(const CgFields& f, const Indicators& in
     vr[k] = ind.empty[k] > 0.0 ? kNaN : f.v_r[k];
     vz[k] = ind.empty[k] > 0.0 ? kNaN : f.v_z[k];
   }
-  return {{"dem_sigma_r", f.sigma_rr},       {"dem_sigma_z", f.sigma_zz},
-          {"dem_sigma_theta", f.sigma_tt},   {"dem_tau_rz", f.sigma_rz},
-          {"dem_p", p},                      {"dem_v_r", vr},
-          {"dem_v_z", vz},                   {"dem_speed", ind.speed},
+  return {{"dem_sigma_r_Pa", f.sigma_rr},     {"dem_sigma_z_Pa", f.sigma_zz},
+          {"dem_sigma_theta_Pa", f.sigma_tt}, {"dem_tau_rz_Pa", f.sigma_rz},
+          {"dem_p_Pa", p},                    {"dem_v_r_m_s", vr},
+          {"dem_v_z_m_s", vz},                {"dem_speed_m_s", ind.speed},
           {"dem_packing_fraction", f.packing_fraction},
           {"dem_moving", ind.moving},        {"dem_with_cone", ind.with_cone},
           {"in_dem_cone", ind.in_cone}};
@@ -184,7 +184,7 @@ FieldsResult side_by_side(const dem::Snapshot& s, const FieldsOptions& o) {
   // VTU: the net with both fields.
   std::vector<mesh::NamedField> vtu_fields = sl;
   for (auto& f : dem_fields(cg_nodes, ind_nodes)) vtu_fields.push_back(std::move(f));
-  const auto& sl_sz = sl[1].values;  // sl_sigma_z (node_fields order: sigma_r, sigma_z, ...)
+  const auto& sl_sz = sl[1].values;  // sl_sigma_z_Pa (node_fields order: sigma_r, sigma_z, ...)
   std::vector<double> ratio(nodes.size());
   for (std::size_t k = 0; k < nodes.size(); ++k)
     ratio[k] = sl_sz[k] != 0.0 ? cg_nodes.sigma_zz[k] / sl_sz[k] : kNaN;
@@ -203,7 +203,7 @@ FieldsResult side_by_side(const dem::Snapshot& s, const FieldsOptions& o) {
   }
 
   // --- 1. the plastic zone on the free surface ---
-  const double probe = o.surface_probe.value_or(2.0 * w);
+  const double probe = o.surface_probe.value_or(w);
   const std::size_t row = static_cast<std::size_t>(std::llround(std::clamp((probe - grid.y0) / grid.dy, 0.0,
                                                                            static_cast<double>(grid.ny - 1))));
   double r_dem = kNaN;
@@ -228,6 +228,16 @@ FieldsResult side_by_side(const dem::Snapshot& s, const FieldsOptions& o) {
     if (gpts[k].z < zp) continue;
     if (ind_grid.with_cone[k] > 0.0) z_with = gpts[k].z;
     else break;
+  }
+  // The dragged zone: on the axis below the tip, V_z above the plastic threshold (contiguous
+  // from the tip), and the largest V_z / U there.
+  double z_drag = kNaN, vz_max = kNaN;
+  for (std::size_t j = 0; j < grid.ny; ++j) {
+    const std::size_t k = j * grid.nx;
+    if (gpts[k].z < zp || ind_grid.empty[k] > 0.0) continue;
+    if (!(cg_grid.v_z[k] > o.moving_fraction * U)) break;
+    z_drag = gpts[k].z;
+    vz_max = std::isfinite(vz_max) ? std::max(vz_max, cg_grid.v_z[k] / U) : cg_grid.v_z[k] / U;
   }
   double vol_with = 0.0;  // moving with the cone, outside and below the cone's face
   for (std::size_t k = 0; k < gpts.size(); ++k) {
@@ -273,7 +283,8 @@ FieldsResult side_by_side(const dem::Snapshot& s, const FieldsOptions& o) {
   std::size_t n_ratio = 0;
   for (std::size_t k = 0; k < sol.wall.size(); ++k) {
     const auto& wp = sol.wall[k];
-    const double pz_sl = wp.sigma_n + wp.tau * cot_w;  // vertical force per projected area
+    // vertical force per projected area on a straight wall (as slipline::solve integrates it)
+    const double pz_sl = wp.sigma_z + wp.tau_rz * cot_w;
     const double pz_dem = wp.r < a ? bin_pz[std::min(nb - 1, static_cast<std::size_t>(wp.r / a * static_cast<double>(nb)))] : kNaN;
     const double row_v[] = {wp.r, wp.z, wp.sigma_z, wp.sigma_n, wp.tau, pz_sl, cg_wall.sigma_zz[k], pz_dem};
     for (std::size_t j = 0; j < res.face.names.size(); ++j) res.face.columns[j].push_back(row_v[j]);
@@ -283,7 +294,7 @@ FieldsResult side_by_side(const dem::Snapshot& s, const FieldsOptions& o) {
     }
     if (k + 1 < sol.wall.size()) {  // trapezoid of p_z 2 pi r dr (wall ordered edge -> axis)
       const auto& wn = sol.wall[k + 1];
-      const double pn = wn.sigma_n + wn.tau * cot_w;
+      const double pn = wn.sigma_z + wn.tau_rz * cot_w;
       sl_int += std::numbers::pi * std::abs(wp.r - wn.r) * (pz_sl * wp.r + pn * wn.r);
     }
   }
@@ -343,11 +354,15 @@ FieldsResult side_by_side(const dem::Snapshot& s, const FieldsOptions& o) {
       {"dem_with_cone_depth_on_axis_m", finite_or_null(z_with)},
       {"dem_height_below_tip_m", finite_or_null(z_with - zp)},
       {"dem_volume_below_cone_m3", vol_with},
-      {"height_ratio_dem_over_sl", finite_or_null((z_with - zp) / (z_sl_tip - zp))}};
+      {"height_ratio_dem_over_sl", finite_or_null((z_with - zp) / (z_sl_tip - zp))},
+      {"dem_dragged_depth_on_axis_m", finite_or_null(z_drag)},
+      {"dem_dragged_height_below_tip_m", finite_or_null(z_drag - zp)},
+      {"dem_max_v_z_over_U_below_tip", finite_or_null(vz_max)}};
   js["cone_face"] = {{"dem_force_z_N", s.cone_force.z},
                      {"slip_line_force_N", sol.force},
                      {"force_ratio_dem_over_sl", sol.force > 0.0 ? nlohmann::json(s.cone_force.z / sol.force) : nlohmann::json()},
                      {"slip_line_integral_p_z_N", sl_int},
+                     {"slip_line_faces_force_N", sol.force + sol.rigid_zone_weight},
                      {"mean_sigma_z_ratio_dem_over_sl", n_ratio ? nlohmann::json(sum_ratio / static_cast<double>(n_ratio)) : nlohmann::json()},
                      {"dem_p_z_bins_Pa", bin_pz},
                      {"bins_r_m", a}};

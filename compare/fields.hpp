@@ -29,7 +29,7 @@ struct FieldsOptions {
   std::size_t grid_n = 81;   // grid points across r
   double moving_fraction = kDefaultMovingFraction;
   double with_cone_fraction = kDefaultWithConeFraction;
-  std::optional<double> surface_probe;  // depth of the row used for the surface extent [m]; default 2 w
+  std::optional<double> surface_probe;  // depth of the row used for the surface extent [m]; default w
   std::size_t face_bins = 8;  // radial bins of the DEM cone-face traction
 };
 
