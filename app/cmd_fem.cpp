@@ -281,8 +281,10 @@ int run(FemOptions o) {
   js["linear_solver"] = res.linear_solver;
   js["seconds"] = res.seconds;
   js["failure"] = res.failure;
-  js["citations"] = citations_json(strip ? std::vector<std::string_view>{"prandtl1920"}
-                                         : std::vector<std::string_view>{"shield1955"});
+  js["citations"] = citations_json(
+      cone ? std::vector<std::string_view>{"iikawa2024"}
+           : (strip ? std::vector<std::string_view>{"prandtl1920"}
+                    : std::vector<std::string_view>{"shield1955"}));
 
   std::cout << "  limit pressure " << res.limit_pressure << " Pa";
   if (c > 0.0) std::cout << " ((p - q)/c = " << (res.limit_pressure - q) / c << ")";
