@@ -279,7 +279,22 @@ StudyResult run_study(const Study& study, const HarnessControl& ctl) {
       say(ctl, "  slip-line net: " + sl_error);
     }
     res.cases.push_back(analyse_case(c, std::move(runs), study.window_fraction, sl));
-    res.cases.back().slipline_error = sl_error;
+    CaseResult& cr = res.cases.back();
+    cr.slipline_error = sl_error;
+    cr.rough_wall_friction = c.material.friction_pw;
+    if (c.material.friction_pw == c.wall_friction) {
+      cr.slipline_rough = cr.slipline;
+      cr.slipline_rough_error = sl_error;
+    } else {
+      try {
+        cr.slipline_rough = slipline_coefficients(c.cone, c.material.friction_angle,
+                                                  c.material.friction_pw, study.slipline_n);
+      } catch (const ComputeError& e) {
+        cr.slipline_rough_error = e.what();
+        say(ctl, "  slip-line net with mu_og = " + format_number(c.material.friction_pw) + ": " +
+                     cr.slipline_rough_error);
+      }
+    }
   }
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;

@@ -47,8 +47,13 @@ struct RunResult {
 struct CaseResult {
   StudyCase spec;
   RatioInputs closed;                        // closed-form coefficients
-  std::optional<SliplineCoefficients> slipline;
+  std::optional<SliplineCoefficients> slipline;   // cone face friction spec.wall_friction
   std::string slipline_error;
+  // The same net with the cone face friction of the DEM (the material's mu_og), beside the
+  // smooth one the closed form assumes (docs/harness.md); not used in the ratios.
+  double rough_wall_friction = 0.0;
+  std::optional<SliplineCoefficients> slipline_rough;
+  std::string slipline_rough_error;
   std::optional<MeanSd> d_malt, d_ts, d_ts_slipline;
   std::vector<RunResult> runs;               // in the order of spec.cohesion
 };

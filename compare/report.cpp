@@ -317,8 +317,9 @@ const char* kCaseHeader =
 std::string coefficient_rows_md(const StudyResult& r) {
   std::ostringstream o;
   o << "| case | material | phi [deg] | psi | Theta [deg] | R [mm] | beta [deg] | f(Theta) | K_phi "
-       "closed | K_phi slip line | K_c closed | K_c slip line | slip-line note |\n"
-       "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "closed | K_phi slip line | K_c closed | K_c slip line | slip-line note | mu_og | K_phi slip "
+       "line (mu_og) | K_c slip line (mu_og) | note (mu_og) |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : r.cases) {
     o << "| " << c.spec.name << " | " << c.spec.material.name << " | "
       << num(deg(c.spec.material.friction_angle)) << " | " << num(c.closed.layer.packing_fraction)
@@ -329,6 +330,12 @@ std::string coefficient_rows_md(const StudyResult& r) {
       << (c.slipline ? num(c.slipline->K_c) : "–") << " | "
       << (c.slipline ? (c.slipline->note.empty() ? "n = " + std::to_string(c.slipline->n) : c.slipline->note)
                      : c.slipline_error)
+      << " | " << num(c.rough_wall_friction) << " | "
+      << (c.slipline_rough ? num(c.slipline_rough->K_phi) : "–") << " | "
+      << (c.slipline_rough ? num(c.slipline_rough->K_c) : "–") << " | "
+      << (c.slipline_rough ? (c.slipline_rough->note.empty() ? "n = " + std::to_string(c.slipline_rough->n)
+                                                               : c.slipline_rough->note)
+                           : c.slipline_rough_error)
       << " |\n";
   }
   return o.str();
@@ -398,6 +405,14 @@ nlohmann::json study_json(const StudyResult& r) {
                         {"note", c.slipline->note}};
     else
       jc["slipline"] = {{"error", c.slipline_error}};
+    if (c.slipline_rough)
+      jc["slipline_mu_og"] = {{"wall_friction", c.rough_wall_friction}, {"K_phi", c.slipline_rough->K_phi},
+                              {"K_c", c.slipline_rough->K_c}, {"n", c.slipline_rough->n},
+                              {"extent_per_R", c.slipline_rough->extent},
+                              {"stagnant_zone", c.slipline_rough->stagnant_zone},
+                              {"note", c.slipline_rough->note}};
+    else
+      jc["slipline_mu_og"] = {{"wall_friction", c.rough_wall_friction}, {"error", c.slipline_rough_error}};
     jc["runs"] = nlohmann::json::array();
     for (const auto& run : c.runs)
       jc["runs"].push_back({{"cohesion_Pa", run.cohesion}, {"origin", run.origin}, {"reused", run.reused},
@@ -423,7 +438,10 @@ std::string markdown_summary(const StudyResult& r) {
     << coefficient_rows_md(r)
     << "\nK_phi closed form: Eq. (1) with the reconstructed A(eta, phi) (docs/theory/wg-malt.md); "
        "slip line: N_q of the weightless axisymmetric net of the cone (`granpen field`). The ratios "
-       "D_MALT, D_TS, D_LB use the closed-form coefficients; D_LB (slip line) uses the net's K_c.\n";
+       "D_MALT, D_TS, D_LB use the closed-form coefficients; D_LB (slip line) uses the net's K_c. "
+       "The slip-line columns are for a smooth cone (wall friction of the study, default 0, like "
+       "the closed form); the (mu_og) columns repeat the net with the cone-grain friction mu_og "
+       "of the material (the DEM's cone), for comparison only.\n";
   for (const auto& c : r.cases) {
     o << "\n## " << c.spec.name << ": " << c.spec.material.name << ", Theta = "
       << num(deg(c.spec.cone.half_angle)) << " deg, R = " << num(c.spec.cone.radius * 1e3) << " mm\n\n"
@@ -481,13 +499,16 @@ ReportFiles write_reports(const StudyResult& r, const std::filesystem::path& out
   files.results_csv = out_dir / "results.csv";
   write_file_atomic(files.results_csv, res.str());
   std::ostringstream co;
-  co << "case,material,phi_deg,half_angle_deg,radius_m,f_theta,K_phi_closed,K_phi_slipline,K_c_closed,K_c_slipline\n";
+  co << "case,material,phi_deg,half_angle_deg,radius_m,f_theta,K_phi_closed,K_phi_slipline,K_c_closed,"
+        "K_c_slipline,mu_og,K_phi_slipline_mu_og,K_c_slipline_mu_og\n";
   for (const auto& c : r.cases)
     co << c.spec.name << "," << c.spec.material.name << "," << num(deg(c.spec.material.friction_angle), 8)
        << "," << num(deg(c.spec.cone.half_angle), 8) << "," << num(c.spec.cone.radius, 8) << ","
        << num(c.closed.f_theta, 8) << "," << num(c.closed.K_phi, 8) << ","
        << (c.slipline ? num(c.slipline->K_phi, 8) : "") << "," << num(c.closed.K_c, 8) << ","
-       << (c.slipline ? num(c.slipline->K_c, 8) : "") << "\n";
+       << (c.slipline ? num(c.slipline->K_c, 8) : "") << "," << num(c.rough_wall_friction, 8) << ","
+       << (c.slipline_rough ? num(c.slipline_rough->K_phi, 8) : "") << ","
+       << (c.slipline_rough ? num(c.slipline_rough->K_c, 8) : "") << "\n";
   files.coefficients_csv = out_dir / "coefficients.csv";
   write_file_atomic(files.coefficients_csv, co.str());
   files.json = out_dir / "study.json";

@@ -129,6 +129,20 @@ TEST(Harness, SyntheticReferencesGiveTheirFactorsBack) {
   EXPECT_LT(cr.runs[2].fit->exponent, 3.0);
   ASSERT_TRUE(cr.slipline.has_value()) << cr.slipline_error;
   EXPECT_GT(cr.slipline->K_phi, 1.0);
+  // Beside the smooth net, the rough one with the material's mu_og (0.30 for ANGULAR): the
+  // same as computing it directly. Theta = 45 deg > beta = 30 deg: the net rides on the
+  // stagnant zone, not on the face, so the face friction changes nothing; on a sharp cone
+  // (15 deg, no stagnant zone) a rougher face needs more force.
+  EXPECT_DOUBLE_EQ(cr.rough_wall_friction, 0.30);
+  ASSERT_TRUE(cr.slipline_rough.has_value()) << cr.slipline_rough_error;
+  const SliplineCoefficients direct = slipline_coefficients(c.cone, c.material.friction_angle, 0.30, 30);
+  EXPECT_DOUBLE_EQ(cr.slipline_rough->K_phi, direct.K_phi);
+  EXPECT_DOUBLE_EQ(cr.slipline_rough->K_c, direct.K_c);
+  ASSERT_TRUE(cr.slipline->stagnant_zone);
+  EXPECT_DOUBLE_EQ(cr.slipline_rough->K_phi, cr.slipline->K_phi);
+  const wgmalt::Cone sharp{15.0 * kDegree, 28.6e-3};
+  EXPECT_GT(slipline_coefficients(sharp, c.material.friction_angle, 0.30, 30).K_phi,
+            slipline_coefficients(sharp, c.material.friction_angle, 0.0, 30).K_phi);
 
   const ReportFiles f = write_reports(r, dir / "out");
   const auto j = nlohmann::json::parse(read_text_file(f.json));
@@ -141,6 +155,9 @@ TEST(Harness, SyntheticReferencesGiveTheirFactorsBack) {
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);  // self-contained
   EXPECT_EQ(f.plots.size(), 1u + 1u + 2u + 1u + 2u);     // figs 4, 5, 8 (x2), 9, 10 (x2)
   EXPECT_THAT(read_text_file(f.markdown), HasSubstr("| 490 |"));
+  EXPECT_THAT(read_text_file(f.markdown), HasSubstr("K_c slip line (mu_og)"));
+  EXPECT_NEAR(j["cases"][0]["slipline_mu_og"]["K_phi"].get<double>(), direct.K_phi, 1e-12);
+  EXPECT_THAT(read_text_file(f.coefficients_csv), HasSubstr(",K_phi_slipline_mu_og,K_c_slipline_mu_og\n"));
   const Table series = read_csv(dir / "out" / "series" / "ang45_C490_F_C.csv");
   EXPECT_EQ(series.names[1], "F_C_N");
 }
