@@ -55,8 +55,9 @@ int run(const CompareOptions& o) {
         std::fflush(stderr);
       };
   }
-  std::cout << "granpen compare: study '" << study.name << "', " << study.cases.size()
-            << " cases -> " << out.string() << "\n";
+  if (!o.quiet)  // --quiet: no progress; an error is then the only output
+    std::cout << "granpen compare: study '" << study.name << "', " << study.cases.size()
+              << " cases -> " << out.string() << "\n";
   const compare::StudyResult result = compare::run_study(study, ctl);
   compare::ReportOptions ropt;
   ropt.plots = !o.no_plots;
