@@ -1,14 +1,21 @@
-// `granpen run`: the main job on the embedded default case, top to bottom:
-//  1. the WG-MALT curve of the paper's ANGULAR material for the Theta = 30 deg, R = 28.6 mm cone
-//     at C = 2.1 kPa (the wettest ANGULAR case of the study), printed and written as CSV/JSON;
-//  2. the slip-line field of that cone at full burial (VTU for ParaView) and its K_phi, K_c;
-//  3. a short DEM run of a scaled ANGULAR Theta = 30 deg cone (about 2 700 grains, dry and
-//     C = 2.1 kPa; one packed layer for both), with progress on the terminal;
-//  4. the comparison report (report.html, summary.md, CSV/JSON) of step 3 beside the models.
-// --model-only stops after step 1. The embedded DEM case and study are written into the output
-// folder (inputs/) so the run can be repeated or changed with `granpen compare`.
+// `granpen run [STUDY.toml]`: the main job, top to bottom:
+//  1. the WG-MALT curve of each case's cone at its largest C, printed and written as CSV/JSON;
+//  2. the slip-line field of that cone at full burial with weight and that C (VTU for
+//     ParaView);
+//  3. the reference forces of every case (DEM runs, reused when up to date, or force files),
+//     with progress on the terminal;
+//  4. the comparison report (report.html, summary.md, CSV/JSON) beside the models.
+// With no argument it runs the embedded default: the paper's ANGULAR Theta = 30 deg,
+// R = 28.6 mm cone at C = 2.1 kPa for steps 1-2 and a short DEM run of a scaled ANGULAR
+// Theta = 30 deg cone (about 2 700 grains, dry and C = 2.1 kPa; one packed layer for both) for
+// steps 3-4; the embedded DEM case and study are written into the output folder (inputs/) so the
+// run can be repeated or changed with `granpen compare` or `granpen run inputs/default_study.toml`.
+// With a study file (the format of `granpen compare`, docs/harness.md) every case of the study
+// goes through steps 1-4 (files of steps 1-2 prefixed by the case name when there are several).
+// --model-only stops after step 1.
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -16,6 +23,9 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <utility>
+#include <vector>
 
 #include <omp.h>
 
@@ -92,12 +102,13 @@ dem_case = "default_dem.toml"
 )";
 
 struct RunOptions {
+  std::string study;  // empty: the embedded default
   std::string out_dir = "granpen-run";
   bool model_only = false;
   int threads = 0;
 };
 
-void slipline_step(const ModelJob& job, const std::filesystem::path& out) {
+void slipline_step(const ModelJob& job, const std::filesystem::path& out, const std::string& prefix) {
   slipline::Problem p;
   p.geometry = slipline::Geometry::kCone;
   p.half_angle = job.cone.half_angle;
@@ -108,7 +119,7 @@ void slipline_step(const ModelJob& job, const std::filesystem::path& out) {
   p.n = kFieldRefinement;
   slipline::validate(p);
   const slipline::Solution sol = slipline::solve(p);
-  const auto vtu = out / "slipline_field.vtu";
+  const auto vtu = out / (prefix + "slipline_field.vtu");
   write_file_atomic(vtu, mesh::to_vtu(slipline::triangulate(sol).mesh(), slipline::node_fields(sol)));
   std::cout << "  cone at full burial (R_p = R), C' = " << p.cohesion << " Pa: force " << sol.force
             << " N, plastic zone to r = " << (sol.extent + p.radius) * 1e3 << " mm on the surface"
@@ -116,42 +127,96 @@ void slipline_step(const ModelJob& job, const std::filesystem::path& out) {
             << "  field: " << vtu.string() << "\n";
 }
 
-int run(const RunOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::filesystem::path out(o.out_dir);
-  std::error_code ec;
-  std::filesystem::create_directories(out / "inputs", ec);
-  if (ec) throw FileError("cannot create output folder '" + o.out_dir + "': " + ec.message());
+// Steps 1-2 for one cone: the closed-form curve and the slip-line field.
+ModelJob model_job(const Material& m, const wgmalt::Cone& cone, double cohesion,
+                   std::optional<double> psi, const std::filesystem::path& out,
+                   const std::string& prefix) {
   ModelJob job;
-  job.material = load_material("angular");
-  job.cone = {kDefaultHalfAngle, kDefaultRadius};
-  job.layer.friction_angle = job.material.friction_angle;
-  job.layer.density = job.material.density;
-  job.layer.packing_fraction = job.material.packing_fraction;
-  job.layer.cohesion = kDefaultCohesion;
+  job.material = m;
+  job.cone = cone;
+  job.layer.friction_angle = m.friction_angle;
+  job.layer.density = m.density;
+  job.layer.packing_fraction = psi.value_or(m.packing_fraction);
+  job.layer.cohesion = cohesion;
   job.layer.gravity = kPaperGravity;
   job.depth_max = wgmalt::burial_depth(job.cone);
   job.points = kDefaultPoints;
   job.printed_rows = kPrintedRows;
-  job.csv_path = out / "wg_malt_curve.csv";
-  job.json_path = out / "wg_malt_summary.json";
-  std::cout << "granpen run: default case (ANGULAR, Theta = 30 deg, R = 28.6 mm, C = 2.1 kPa)\n";
+  job.csv_path = out / (prefix + "wg_malt_curve.csv");
+  job.json_path = out / (prefix + "wg_malt_summary.json");
+  return job;
+}
+
+std::string describe(const Material& m, const wgmalt::Cone& cone, double cohesion) {
+  return m.name + ", Theta = " + format_number(cone.half_angle / kDegree) + " deg, R = " +
+         format_number(cone.radius * 1e3) + " mm, C = " + format_number(cohesion) + " Pa";
+}
+
+int run(const RunOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::filesystem::path out(o.out_dir);
+  if (o.threads < 0)
+    throw InputError("--threads = " + std::to_string(o.threads) + " must be >= 0 (0: all cores)");
+  // A user study is read (and refused if bad) before anything is written.
+  std::optional<compare::Study> user_study;
+  if (!o.study.empty()) user_study = compare::load_study(o.study);
+  std::error_code ec;
+  std::filesystem::create_directories(out / "inputs", ec);
+  if (ec) throw FileError("cannot create output folder '" + o.out_dir + "': " + ec.message());
+
+  // Steps 1-2: the default's full-scale cone, or each case of the user's study.
+  struct Step12 {
+    ModelJob job;
+    std::string label;   // terminal line
+    std::string prefix;  // of the output file names
+  };
+  std::vector<Step12> jobs;
+  if (!user_study) {
+    const Material m = load_material("angular");
+    jobs.push_back({model_job(m, {kDefaultHalfAngle, kDefaultRadius}, kDefaultCohesion,
+                              std::nullopt, out, ""),
+                    "default case (ANGULAR, Theta = 30 deg, R = 28.6 mm, C = 2.1 kPa)", ""});
+  } else {
+    const bool several = user_study->cases.size() > 1;
+    for (const auto& c : user_study->cases) {
+      const double cmax = *std::max_element(c.cohesion.begin(), c.cohesion.end());
+      const std::string prefix = several ? c.name + "_" : "";
+      jobs.push_back({model_job(c.material, c.cone, cmax, c.packing_fraction, out, prefix),
+                      "case " + c.name + " (" + describe(c.material, c.cone, cmax) + ")", prefix});
+    }
+  }
+  std::cout << "granpen run: "
+            << (user_study ? "study '" + user_study->name + "' (" + o.study + "), " +
+                                 std::to_string(jobs.size()) + " case(s)"
+                           : jobs.front().label)
+            << "\n";
   std::cout << "[1/4] closed form (WG-MALT, Eq. 11)\n";
-  run_model_job(job, std::cout);
+  for (const auto& j : jobs) {
+    if (user_study) std::cout << "  " << j.label << "\n";
+    run_model_job(j.job, std::cout);
+  }
   if (o.model_only) return kExitOk;
 
   std::cout << "[2/4] slip-line field\n";
-  try {
-    slipline_step(job, out);
-  } catch (const ComputeError& e) {
-    std::cout << "  no slip-line field: " << e.what() << "\n";
+  for (const auto& j : jobs) {
+    try {
+      slipline_step(j.job, out, j.prefix);
+    } catch (const ComputeError& e) {
+      std::cout << "  no slip-line field: " << e.what() << "\n";
+    }
   }
 
-  std::cout << "[3/4] DEM reference: scaled ANGULAR cone (Theta = 30 deg, R = 8 mm, grains x 1.2), "
-               "dry and C = 2.1 kPa\n";
-  write_file_atomic(out / "inputs" / "default_dem.toml", kDefaultDemCase);
-  write_file_atomic(out / "inputs" / "default_study.toml", kDefaultStudy);
-  const compare::Study study = compare::load_study(out / "inputs" / "default_study.toml");
+  compare::Study study;
+  if (user_study) {
+    std::cout << "[3/4] reference forces of the study's cases\n";
+    study = *user_study;
+  } else {
+    std::cout << "[3/4] DEM reference: scaled ANGULAR cone (Theta = 30 deg, R = 8 mm, grains x 1.2), "
+                 "dry and C = 2.1 kPa\n";
+    write_file_atomic(out / "inputs" / "default_dem.toml", kDefaultDemCase);
+    write_file_atomic(out / "inputs" / "default_study.toml", kDefaultStudy);
+    study = compare::load_study(out / "inputs" / "default_study.toml");
+  }
   compare::HarnessControl ctl;
   ctl.out_dir = out;
   ctl.threads = o.threads > 0 ? o.threads : omp_get_max_threads();
@@ -177,10 +242,13 @@ int run(const RunOptions& o) {
 
   std::cout << "[4/4] report\n";
   const compare::ReportFiles files = compare::write_reports(result, out / "report");
-  const auto& c = result.cases.front();
-  if (c.d_ts) std::cout << "  D_TS = " << c.d_ts->mean << " +- " << c.d_ts->sd << "\n";
-  if (c.runs.size() > 1 && c.runs[1].d_lb)
-    std::cout << "  D_LB = " << c.runs[1].d_lb->mean << " +- " << c.runs[1].d_lb->sd << "\n";
+  for (const auto& c : result.cases) {
+    const std::string lead = result.cases.size() > 1 ? "  " + c.spec.name + ": " : "  ";
+    if (c.d_ts) std::cout << lead << "D_TS = " << c.d_ts->mean << " +- " << c.d_ts->sd << "\n";
+    if (c.runs.size() > 1 && c.runs[1].d_lb)
+      std::cout << lead << "D_LB = " << c.runs[1].d_lb->mean << " +- " << c.runs[1].d_lb->sd
+                << " (C = " << c.runs[1].cohesion << " Pa)\n";
+  }
   std::cout << "  report: " << files.html.string() << "\n  summary: " << files.markdown.string()
             << "\n  total " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
             << " s\n";
@@ -189,9 +257,12 @@ int run(const RunOptions& o) {
 
 const Registration reg{"run", 0, [](CLI::App& parent) -> Runner {
   auto* sub = parent.add_subcommand(
-      "run", "the main job on the embedded default case: closed form, slip-line field, a short "
-             "DEM run and the comparison report");
+      "run", "the main job: closed form, slip-line field, DEM (or file) references and the "
+             "comparison report, on the embedded default case or a study file");
   auto o = std::make_shared<RunOptions>();
+  sub->add_option("study", o->study,
+                  "study TOML (the format of granpen compare, docs/harness.md); default: the "
+                  "embedded scaled ANGULAR case");
   sub->add_option("--out-dir", o->out_dir, "output folder (default granpen-run)");
   sub->add_flag("--model-only", o->model_only, "only the closed-form curve (step 1)");
   sub->add_option("--threads", o->threads, "OpenMP threads of the DEM run (default: all)");

@@ -267,7 +267,8 @@ LiggghtsDeck liggghts_deck(const DemCase& c, const LiggghtsExportOptions& opt) {
   std::ostringstream o;
   o << "# LIGGGHTS input deck written by granpen (granpen dem export-liggghts) from the DEM case\n"
     << "#   " << c.source.string() << " (" << c.name << ", material " << c.material.name << ")\n"
-    << "# Run in this folder:  mpirun -np N liggghts -in " << kLiggghtsInput << "\n"
+    << "# Run in this folder:  mpirun -np N liggghts -in " << kLiggghtsInput << " > run.out\n"
+    << "# (not with -screen none: LIGGGHTS 3.8.0 then crashes in insert/pack, writing to no screen)\n"
     << "# Stages: random insertion and settling with the packing parameters (mu = "
     << num(c.pack.friction) << ", chi = " << num(c.pack.chi) << ", C = 0; section 2.3 of\n"
     << "# Iikawa & Katsuragi 2024), switch to the material, relax, trim at z = "

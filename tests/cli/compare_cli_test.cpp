@@ -70,7 +70,8 @@ TEST(CompareCli, MalformedReferenceIsOneLineNamingFileAndLine) {
   const auto r = run_granpen("compare study.toml --out-dir out --quiet", dir);
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.output, HasSubstr("wet.csv:104"));
-  EXPECT_EQ(line_count(r.output), 2u) << r.output;  // the banner and the error line
+  EXPECT_EQ(line_count(r.output), 1u) << r.output;  // --quiet: the error line only
+  EXPECT_THAT(r.output, ::testing::StartsWith("granpen compare: error: ")) << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "out/report.html"));
 }
 
@@ -85,6 +86,58 @@ TEST(CompareCli, BadStudyAndMissingFiles) {
   r = run_granpen("compare missing.toml", dir);
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_THAT(r.output, HasSubstr("missing.toml"));
+}
+
+// `granpen run STUDY.toml`: the main job on a user study (here CSV references, no DEM): the
+// closed-form curve and slip-line field of each case, the report with the references' ratios.
+TEST(RunStudyCli, UserStudyGivesModelFieldAndReport) {
+  const auto dir = scratch_dir("run_user_study");
+  write_references(dir);
+  std::ofstream(dir / "study.toml") << kStudy;
+  const auto r = run_granpen("run study.toml --out-dir out", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* step : {"study 'csv' (study.toml), 1 case(s)", "[1/4]", "[2/4]", "[3/4]",
+                           "[4/4]", "D_TS = 2", "D_LB = 0.5"})
+    EXPECT_THAT(r.output, HasSubstr(step));
+  EXPECT_EQ(read_csv(dir / "out/wg_malt_curve.csv").rows(), 100u);
+  EXPECT_THAT(read_text_file(dir / "out/slipline_field.vtu"), HasSubstr("<VTKFile"));
+  const auto j = nlohmann::json::parse(read_text_file(dir / "out/report/study.json"));
+  EXPECT_NEAR(j["cases"][0]["D_TS"]["mean"].get<double>(), 2.0, 1e-4);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out/inputs/default_dem.toml"));
+}
+
+TEST(RunStudyCli, SeveralCasesPrefixTheirModelFiles) {
+  const auto dir = scratch_dir("run_user_study2");
+  write_references(dir);
+  std::string two = kStudy;
+  two += "[cases.s30b]\nmaterial = \"spherical\"\nhalf_angle = \"30 deg\"\nradius = \"12 mm\"\n"
+         "cohesion = [\"0 Pa\"]\nreference = [\"dry.csv\"]\n";
+  std::ofstream(dir / "study.toml") << two;
+  const auto r = run_granpen("run study.toml --out-dir out --model-only", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("case s30b (SPHERICAL, Theta = 30 deg, R = 12 mm, C = 0 Pa)"));
+  EXPECT_THAT(r.output, HasSubstr("case s30 (SPHERICAL, Theta = 30 deg, R = 12 mm, C = 96 Pa)"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/s30_wg_malt_curve.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/s30b_wg_malt_summary.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out/report"));
+}
+
+TEST(RunStudyCli, BadStudyIsOneLineAndWritesNothing) {
+  const auto dir = scratch_dir("run_bad_study");
+  std::ofstream(dir / "study.toml") << "[cases.a]\nmaterial = \"angular\"\nhalf_angle = \"30 deg\"\n"
+                                       "radius = \"-3 mm\"\nreference = \"a.csv\"\n";
+  auto r = run_granpen("run study.toml --out-dir out", dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("cone radius R"));
+  EXPECT_EQ(line_count(r.output), 1u) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  r = run_granpen("run missing.toml", dir);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.output, HasSubstr("missing.toml"));
+  EXPECT_EQ(line_count(r.output), 1u) << r.output;
+  r = run_granpen("run study.toml --threads -2", dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--threads = -2"));
 }
 
 }  // namespace
