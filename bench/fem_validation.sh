@@ -3,13 +3,13 @@
 # of the limit load under mesh refinement, 1 vs 2 MPI processes, and the paper's cones (with the
 # stagnant zone).
 # Usage: bench/fem_validation.sh BUILD_DIR [OUT_DIR] [PARTS]   (default OUT_DIR docs/validation/fem,
-#        PARTS "flat convergence timing cones cone_convergence")
-# Writes results.csv, convergence.csv, timing.csv, cones.csv, cone_convergence.csv;
+#        PARTS "flat convergence timing cones cone_convergence ngamma")
+# Writes results.csv, convergence.csv, timing.csv, cones.csv, cone_convergence.csv, ngamma.csv;
 # docs/validation/fem.md discusses them.
 set -euo pipefail
 build=${1:?usage: bench/fem_validation.sh BUILD_DIR [OUT_DIR]}
 out=${2:-docs/validation/fem}
-parts=${3:-flat convergence timing cones cone_convergence}
+parts=${3:-flat convergence timing cones cone_convergence ngamma}
 want() { [[ " $parts " == *" $1 "* ]]; }
 exe="$build/bin/granpen"
 mkdir -p "$out"
@@ -121,6 +121,31 @@ for th in 30 60; do
   for he in 0.1 0.05 0.025; do
     cone_fe 30 0.30 $th friction $he "$work/fe.json"
     echo "ANGULAR,30,0.30,$th,friction,$he,$("$py" "$work/cone_fields.py" "$work/fe.json" "$work/sl.json")" | tee -a "$out/cone_convergence.csv"
+  done
+done
+fi
+
+# N_gamma: weight only (q = c = 0), strip phi = 30 deg, smooth and rough, gamma = 10 kN/m3,
+# B = 2a = 2 m: N_gamma = 2 q_u / (gamma B); slip line: granpen field (lambda -> 0 extrapolation).
+if want ngamma; then
+echo "base,h_edge_m,N_gamma_slipline,N_gamma_fem,fem_over_slipline,elements,dofs,increments,newton,plateau,seconds" > "$out/ngamma.csv"
+for base in smooth rough; do
+  "$exe" field --geometry strip --base $base --phi 30deg --unit-weight 10kN/m3 --radius 1m --n 100 \
+    --json "$work/sl.json" > /dev/null 2>&1
+  for he in 0.04 0.02; do
+    "$exe" fem --symmetry plane_strain --base $base --youngs-modulus 1MPa --poisson-ratio 0.3 \
+      --cohesion 0Pa --phi 30deg --psi 30deg --unit-weight 10kN/m3 --radius 1m --extent-r 8m \
+      --extent-z 5m --h-edge ${he}m --displacement 1.2m --increments 60 --quiet --json "$work/fe.json"
+    "$py" - "$work/fe.json" "$work/sl.json" $base $he >> "$out/ngamma.csv" <<'PY'
+import json, sys
+d, s = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+ng_sl = s["self_weight"]["N_gamma_extrapolated"]
+ng = 2.0 * d["limit_pressure_Pa"] / (d["unit_weight_N_m3"] * 2.0 * d["radius_m"])
+m = d["mesh"]
+print(f"{sys.argv[3]},{sys.argv[4]},{ng_sl:.4f},{ng:.4f},{ng / ng_sl:.4f},{m['elements']},{m['dofs']},"
+      f"{d['increments']},{d['newton_iterations']},{d['plateau']},{d['seconds']:.1f}")
+PY
+    tail -1 "$out/ngamma.csv"
   done
 done
 fi
