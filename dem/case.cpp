@@ -36,9 +36,10 @@ const ParamSpec kFrictionCone{"friction_cone", "cone-particle friction mu_og", D
                               "overrides the material's mu_og (cone wall friction)"};
 const ParamSpec kChi{"rolling_shape_chi", "rolling shape parameter chi", D::kDimensionless, "",
                      Range::non_negative(), std::nullopt, "overrides the material's chi of Eq. (5)"};
-const ParamSpec kEpsd3MuR{"epsd3_mu_r", "epsd3 rolling coefficient mu_r", D::kDimensionless, "",
+const ParamSpec kEpsd3MuR{"epsd3_mu_r", "epsd3 / cdt rolling coefficient mu_r", D::kDimensionless, "",
                           Range::non_negative(), std::nullopt,
-                          "epsd3 limit M = mu_r r* |F_n| (default 0.525 chi: Jiang's limit)"};
+                          "epsd3 limit, cdt constant torque M = mu_r r* |F_n| (default 0.525 chi: "
+                          "Jiang's limit)"};
 const ParamSpec kEpsd3Stiff{"epsd3_stiffness", "epsd3 rolling stiffness factor", D::kDimensionless,
                             "", Range::positive(), 1.0,
                             "epsd3 k_r = factor k_n mu_r^2 r*^2 (LIGGGHTS rollingStiffness)"};
@@ -179,6 +180,7 @@ std::string_view to_string(RollingModel m) {
     case RollingModel::kNone: return "none";
     case RollingModel::kJiang: return "jiang";
     case RollingModel::kEpsd3: return "epsd3";
+    case RollingModel::kCdt: return "cdt";
   }
   return "?";
 }
@@ -254,10 +256,11 @@ DemCase parse_case(std::string_view text, const std::string& source,
   const std::string rolling = rc.string("rolling_model", "jiang");
   if (rolling == "jiang") k.rolling = RollingModel::kJiang;
   else if (rolling == "epsd3") k.rolling = RollingModel::kEpsd3;
+  else if (rolling == "cdt") k.rolling = RollingModel::kCdt;
   else if (rolling == "none") k.rolling = RollingModel::kNone;
   else
     throw InputError(source + ": contact.rolling_model = \"" + rolling +
-                     "\" must be one of \"jiang\", \"epsd3\", \"none\"");
+                     "\" must be one of \"jiang\", \"epsd3\", \"cdt\", \"none\"");
   const std::string twisting = rc.string("twisting_model", "jiang");
   if (twisting == "jiang") k.twisting = TwistingModel::kJiang;
   else if (twisting == "none") k.twisting = TwistingModel::kNone;

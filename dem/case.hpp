@@ -14,7 +14,7 @@
 namespace granpen::dem {
 
 /// Rolling-resistance sub-model.
-enum class RollingModel { kNone, kJiang, kEpsd3 };
+enum class RollingModel { kNone, kJiang, kEpsd3, kCdt };
 /// Twisting-resistance sub-model.
 enum class TwistingModel { kNone, kJiang };
 
@@ -32,7 +32,7 @@ struct ContactSpec {
   double chi = 0.0;              // shape parameter of Eq. (5)
   RollingModel rolling = RollingModel::kJiang;
   TwistingModel twisting = TwistingModel::kJiang;
-  double epsd3_mu_r = 0.0;       // epsd3 rolling limit coefficient (default 0.525 chi)
+  double epsd3_mu_r = 0.0;       // epsd3 and cdt rolling coefficient mu_r (default 0.525 chi)
   double epsd3_stiffness = 1.0;  // epsd3 rollingStiffness factor
   double epsd3_damping = 0.0;    // epsd3 rolling viscous damping eta_r
   double cohesion = 0.0;         // C [Pa] of Eq. (6)

@@ -1,7 +1,7 @@
 #pragma once
 // The contact composite: one sub-model per role, evaluated in a fixed order
 //   normal (Hertz) + damping -> tangential (history, Coulomb cap) -> rolling (none | Jiang |
-//   epsd3) -> twisting (none | Jiang) -> bond (none | Eq. 6)
+//   epsd3 | cdt) -> twisting (none | Jiang) -> bond (none | Eq. 6)
 // Each sub-model declares its history size as data; the composite lays out the per-pair
 // history record and init() rejects inconsistent combinations.
 #include <string>
@@ -14,7 +14,9 @@
 namespace granpen::dem {
 
 /// History doubles each sub-model keeps per contact.
-constexpr int history_size(RollingModel m) { return m == RollingModel::kNone ? 0 : 3; }
+constexpr int history_size(RollingModel m) {
+  return m == RollingModel::kNone || m == RollingModel::kCdt ? 0 : 3;  // cdt keeps no history
+}
 constexpr int history_size(TwistingModel m) { return m == TwistingModel::kNone ? 0 : 1; }
 inline constexpr int kTangentialHistory = 3;
 inline constexpr int kBondHistory = 1;

@@ -6,7 +6,10 @@
 // - LIGGGHTS `rolling_friction epsd3` (elastic-plastic spring-dashpot, Kloss et al. 2012),
 //   for cross-checks with the peer engine: history = the spring torque itself,
 //     dM = -k_r omega_r dt, k_r = k_f k_n mu_r^2 r*^2, |M_spring| <= mu_r r* |F_n|,
-//     damping -eta_r 2 sqrt(I_r k_r) omega_r while not at the limit.
+//     damping -eta_r 2 sqrt(I_r k_r) omega_r while not at the limit;
+// - LIGGGHTS `rolling_friction cdt` (constant directional torque, Kloss et al. 2012), no history:
+//     M_r = -mu_r r* |F_n| omega_r / |omega_r|  (0 when omega_r = 0),
+//   omega_r the tangential part of omega_i - omega_j (walls: omega_i, r* = r_i).
 #include "dem/vec3.hpp"
 
 namespace granpen::dem {
@@ -54,6 +57,14 @@ inline double jiang_twisting_torque(double& theta_s, double omega_s, double chi,
   }
   at_limit = false;
   return -c * (kt * theta_s + gt * omega_s);
+}
+
+/// cdt rolling torque on i: magnitude mu_r r* |F_n| against the relative rolling angular
+/// velocity `omega_r` (already in the tangent plane); zero when omega_r is exactly zero.
+inline Vec3 cdt_rolling_torque(const Vec3& omega_r, double mu_r, double r_eff, double fn) {
+  const double w2 = dot(omega_r, omega_r);
+  if (!(w2 > 0.0)) return {};
+  return omega_r * (-mu_r * r_eff * std::abs(fn) / std::sqrt(w2));
 }
 
 /// LIGGGHTS epsd3 parameters of one pair type.

@@ -14,23 +14,28 @@
 namespace granpen::dem {
 namespace {
 
-// The rolling torque of one contact (Jiang, Eq. 5, or LIGGGHTS epsd3), with its spring history
-// hr[0..2] loaded and stored; shared by particle-particle and particle-wall contacts. `inertia`
-// is only used by epsd3.
+// The rolling torque of one contact (Jiang, Eq. 5, LIGGGHTS epsd3 or cdt), with its spring
+// history hr[0..2] loaded and stored (cdt: none); shared by particle-particle and particle-wall
+// contacts. `inertia` is only used by epsd3.
 template <RollingModel R>
 inline Vec3 rolling_torque(double* hr, const Vec3& wr, const Vec3& nrm, const ContactModel& m,
                            double r_eff, double kn, double gn, double inertia, double fn,
                            double dt) {
-  Vec3 th{hr[0], hr[1], hr[2]};
-  bool lim = false;
-  Vec3 mr;
-  if constexpr (R == RollingModel::kJiang) {
-    mr = jiang_rolling_torque(th, wr, nrm, m.chi, r_eff, kn, gn, fn, dt, lim);
+  if constexpr (R == RollingModel::kCdt) {  // no history: hr is not touched
+    (void)hr; (void)nrm; (void)kn; (void)gn; (void)inertia; (void)dt;
+    return cdt_rolling_torque(wr, m.epsd3.mu_r, r_eff, fn);
   } else {
-    mr = epsd3_rolling_torque(th, wr, nrm, m.epsd3, r_eff, kn, inertia, fn, dt, lim);
+    Vec3 th{hr[0], hr[1], hr[2]};
+    bool lim = false;
+    Vec3 mr;
+    if constexpr (R == RollingModel::kJiang) {
+      mr = jiang_rolling_torque(th, wr, nrm, m.chi, r_eff, kn, gn, fn, dt, lim);
+    } else {
+      mr = epsd3_rolling_torque(th, wr, nrm, m.epsd3, r_eff, kn, inertia, fn, dt, lim);
+    }
+    hr[0] = th.x; hr[1] = th.y; hr[2] = th.z;
+    return mr;
   }
-  hr[0] = th.x; hr[1] = th.y; hr[2] = th.z;
-  return mr;
 }
 
 constexpr double kInertiaFactor = 0.4;  // I = 2/5 m r^2 (solid sphere)
@@ -376,17 +381,23 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
     rec = &rec_pair_[t];
     rec->clear();
   }
+  // The index range [lo, hi) this thread's buffer receives (its rows and their j > i): the wall
+  // pass sums and clears only those entries of each buffer (the rest stays zero).
+  std::size_t lo = n, hi = 0;
   {
     double* __restrict f = thread_buf_[t].data();  // zeroed by the previous wall pass
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3 xi{px[i], py[i], pz[i]};
       const Vec3 vi{vx[i], vy[i], vz[i]};
       const Vec3 wi{wx[i], wy[i], wz[i]};
       const double ri = rad[i];
       Vec3 fi, ti;
+      lo = std::min(lo, i);
+      std::size_t top = i;
       for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
         const std::uint32_t j = nj[k];
+        top = std::max<std::size_t>(top, j);
         double* h = hist + k * stride;
         const Vec3 d{wrap_delta(xi.x - px[j], lx), wrap_delta(xi.y - py[j], ly), xi.z - pz[j]};
         const double rsq = dot(d, d);
@@ -470,8 +481,12 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
       double* fo = f + kForceComponents * i;
       fo[0] += fi.x; fo[1] += fi.y; fo[2] += fi.z;
       fo[3] += ti.x; fo[4] += ti.y; fo[5] += ti.z;
+      hi = std::max(hi, top + 1);
     }
   }
+  slots_[t].buf_lo = lo;
+  slots_[t].buf_hi = hi;
+#pragma omp barrier
 }
 
 template <RollingModel R, bool Twist, bool Kick, bool Record>
@@ -531,11 +546,15 @@ void System::wall_rows(std::size_t t, std::size_t& bad, std::size_t& bad_speed) 
 
   {
     Vec3 cf, ct;
+    const std::size_t nbuf = thread_buf_.size();
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       double acc[kForceComponents] = {0, 0, 0, 0, 0, 0};
-      for (auto& b : thread_buf_) {  // fixed thread order: deterministic sum
-        double* bi = b.data() + kForceComponents * i;
+      // Fixed thread order: deterministic sum. A buffer is zero outside the range its thread
+      // wrote, and acc starts at +0, so skipping it gives the same bits as adding it.
+      for (std::size_t b = 0; b < nbuf; ++b) {
+        if (i < slots_[b].buf_lo || i >= slots_[b].buf_hi) continue;
+        double* bi = thread_buf_[b].data() + kForceComponents * i;
         for (int k = 0; k < kForceComponents; ++k) {
           acc[k] += bi[k];
           bi[k] = 0.0;
@@ -627,7 +646,7 @@ void System::force_pass() {
   const std::size_t n = p_.size();
   using Layout = HistoryLayout<R, Twist, Bond>;
   if (model_.stride != Layout::kStride || model_.wall_stride != Layout::kWallStride ||
-      (R != RollingModel::kNone && model_.off_rolling != Layout::kOffRolling) ||
+      (history_size(R) > 0 && model_.off_rolling != Layout::kOffRolling) ||
       (Twist && model_.off_twisting != Layout::kOffTwisting) || (Bond && model_.off_bond != Layout::kOffBond))
     throw ComputeError("contact history layout of the model (stride " + std::to_string(model_.stride) +
                        ") differs from the kernel's (" + std::to_string(Layout::kStride) + ")");
@@ -645,7 +664,7 @@ void System::force_pass() {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
     std::size_t bad_pair = kNone, bad_wall = kNone, bad_speed = kNone;
-    pair_rows<R, Twist, Bond, Record>(t, bad_pair);  // ends with the loop's implicit barrier
+    pair_rows<R, Twist, Bond, Record>(t, bad_pair);  // ends with a barrier
     wall_rows<R, Twist, Kick, Record>(t, bad_wall, bad_speed);
     slots_[t].bad_pair = bad_pair;
     slots_[t].bad_wall = bad_wall;
@@ -693,6 +712,7 @@ void System::dispatch_forces() {
   using RN = std::integral_constant<RollingModel, RollingModel::kNone>;
   using RJ = std::integral_constant<RollingModel, RollingModel::kJiang>;
   using RE = std::integral_constant<RollingModel, RollingModel::kEpsd3>;
+  using RC = std::integral_constant<RollingModel, RollingModel::kCdt>;
   using T1 = std::true_type;
   using F0 = std::false_type;
   auto with_rolling = [&](auto r) {
@@ -703,6 +723,7 @@ void System::dispatch_forces() {
     case RollingModel::kNone: with_rolling(RN{}); break;
     case RollingModel::kJiang: with_rolling(RJ{}); break;
     case RollingModel::kEpsd3: with_rolling(RE{}); break;
+    case RollingModel::kCdt: with_rolling(RC{}); break;
   }
 }
 

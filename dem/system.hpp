@@ -160,12 +160,15 @@ class System {
   std::vector<PairConstants> pair_c_;
   // Wall histories: one record per particle for the floor and for the cone.
   std::vector<double> floor_hist_, cone_hist_;
-  // Every thread's pair pass writes thread_buf_[t] (zeroed again by the wall pass that sums it).
+  // Every thread's pair pass writes thread_buf_[t] (zeroed again by the wall pass that sums it;
+  // only the range recorded in slots_[t] is touched, so a thread rarely reads another's buffer).
   std::vector<std::vector<double>> thread_buf_;
-  // Per-thread results of a force pass, one cache line each (no false sharing).
+  // Per-thread results of a force pass, one cache line each (no false sharing), and the index
+  // range [buf_lo, buf_hi) of thread_buf_[t] that its pair pass wrote.
   struct alignas(64) ThreadSlot {
     Vec3 cone_force, cone_torque;
     std::size_t bad_pair = 0, bad_wall = 0, bad_speed = 0;
+    std::size_t buf_lo = 0, buf_hi = 0;
   };
   std::vector<ThreadSlot> slots_;
   bool force_rebuild_ = true;

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <utility>
 
 #include "dem/contact_model.hpp"
-#include "dem/layer.hpp"
 #include "dem/system.hpp"
 #include "dem/workflow.hpp"
 
@@ -94,37 +94,38 @@ TEST(ContactRecords, GrainRestingOnFloorCarriesItsWeight) {
   EXPECT_NEAR(c.point.x, sys.particles().x[0], 1e-15);
 }
 
-TEST(ContactRecords, SettledBedNewtonThreeAndSameDynamics) {
-  // A small bed of the repository's small case (Jiang rolling + twisting) with a cone pushed
-  // in: records sum to the particle forces, pair records appear once per pair (i < j), the
-  // cone records sum to minus the cone force, and recording does not change the dynamics.
+TEST(ContactRecords, BedNewtonThreeAndSameDynamics) {
+  // A two-layer bed of the small case's grains (Jiang rolling + twisting) built in contact (a
+  // 6 x 6 square layer on the floor, 5 x 5 grains in its hollows), a cone pressed into the
+  // middle top grain: the records of one step sum to the particle forces, pair records appear once
+  // per pair (i < j), the cone records sum to minus the cone force, and recording does not
+  // change the dynamics (200 more steps).
   DemCase c = load_case(std::string(GRANPEN_SOURCE_DIR) + "/cases/dem/small.toml");
   c.run.checkpoint_interval = 0.0;
+  const double rg = 0.5 * c.particles.diameters[0], ov = 1e-6;
+  const double mg = c.particles.density * 4.0 / 3.0 * std::numbers::pi * rg * rg * rg;
+  const double sp = 2.0 * rg - ov, x0 = 5e-3;
+  const double z2 = rg - ov + std::sqrt(sp * sp - 0.5 * sp * sp);
+  Particles p;
+  std::int64_t id = 1;
+  for (int ix = 0; ix < 6; ++ix)
+    for (int iy = 0; iy < 6; ++iy) p.add(id++, rg, mg, {x0 + ix * sp, x0 + iy * sp, rg - ov});
+  for (int ix = 0; ix < 5; ++ix)
+    for (int iy = 0; iy < 5; ++iy)
+      p.add(id++, rg, mg, {x0 + (ix + 0.5) * sp, x0 + (iy + 0.5) * sp, z2});
   for (const int threads : {1, 2}) {
-    Particles p = random_insertion(c, 150, 0.012, 3);
     System a(system_config(c, threads), material_model(c), p);
     System b(system_config(c, threads), material_model(c), p);
     b.set_record_contacts(true);
-    for (int k = 0; k < 3000; ++k) { a.step(); b.step(); }
     ConeState cone;
     cone.geometry = ConeGeometry{c.cone.half_angle, c.cone.radius, c.cone.shaft_length};
-    std::size_t top = 0;  // the cone tip starts 0.05 mm inside the highest grain
-    const Particles& q = b.particles();
-    for (std::size_t i = 0; i < q.size(); ++i)
-      if (q.z[i] + q.radius[i] > q.z[top] + q.radius[top]) top = i;
-    cone.tip = {q.x[top], q.y[top], q.z[top] + q.radius[top] - 0.05e-3};
+    cone.tip = {x0 + 2.5 * sp, x0 + 2.5 * sp, z2 + rg - 2e-6};
     cone.velocity = {0.0, 0.0, -0.05};
     a.set_cone(cone);
     b.set_cone(cone);
-    for (int k = 0; k < 200; ++k) { a.step(); b.step(); }
-    const Particles& pa = a.particles();
+    a.step();
+    b.step();  // the records of this step are checked (the bed is still in contact)
     const Particles& pb = b.particles();
-    ASSERT_EQ(pa.size(), pb.size());
-    for (std::size_t i = 0; i < pa.size(); ++i) {
-      ASSERT_EQ(pa.id[i], pb.id[i]);
-      ASSERT_EQ(pa.x[i], pb.x[i]) << "recording changed the dynamics, threads " << threads;
-      ASSERT_EQ(pa.fz[i], pb.fz[i]);
-    }
     const std::vector<ContactRecord>& rec = b.contacts();
     std::size_t floor = 0, cone_n = 0;
     std::vector<Vec3> sum(pb.size());
@@ -137,14 +138,14 @@ TEST(ContactRecords, SettledBedNewtonThreeAndSameDynamics) {
       if (r.j == ContactRecord::kCone) { ++cone_n; cone_sum += r.force_on_i; continue; }
       ASSERT_LT(r.j, pb.size());
       EXPECT_LT(r.i, r.j);
-      EXPECT_EQ(++seen[{r.i, r.j}], 1) << "pair recorded twice";
+      EXPECT_EQ(++seen[std::make_pair(r.i, r.j)], 1) << "pair recorded twice";
       sum[r.j] -= r.force_on_i;  // Newton 3
       const double dx = r.point.x - pb.x[r.i], dy = r.point.y - pb.y[r.i], dz = r.point.z - pb.z[r.i];
       EXPECT_LE(std::sqrt(dx * dx + dy * dy + dz * dz), pb.radius[r.i] * 1.0000001);
     }
-    EXPECT_GT(floor, 10u);
+    EXPECT_GE(floor, 30u);
     EXPECT_GT(cone_n, 0u) << "the cone touches no grain";
-    EXPECT_GT(seen.size(), pb.size());
+    EXPECT_GE(seen.size(), 80u);
     double fmax = 0.0;
     for (std::size_t i = 0; i < pb.size(); ++i) fmax = std::max(fmax, std::abs(pb.fz[i]));
     for (std::size_t i = 0; i < pb.size(); ++i) {
@@ -158,6 +159,14 @@ TEST(ContactRecords, SettledBedNewtonThreeAndSameDynamics) {
     EXPECT_NEAR(cone_sum.x, -fc.x, 1e-9 * fmax);
     EXPECT_NEAR(cone_sum.y, -fc.y, 1e-9 * fmax);
     EXPECT_NEAR(cone_sum.z, -fc.z, 1e-9 * fmax);
+    for (int k = 0; k < 200; ++k) { a.step(); b.step(); }
+    const Particles& pa = a.particles();
+    ASSERT_EQ(pa.size(), pb.size());
+    for (std::size_t i = 0; i < pa.size(); ++i) {
+      ASSERT_EQ(pa.id[i], pb.id[i]);
+      ASSERT_EQ(pa.x[i], pb.x[i]) << "recording changed the dynamics, threads " << threads;
+      ASSERT_EQ(pa.fz[i], pb.fz[i]);
+    }
   }
 }
 
