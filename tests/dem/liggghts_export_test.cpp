@@ -3,6 +3,7 @@
 // case, run it with the Debian `liggghts` (1 rank), import its force file with the harness's
 // reader (skipped only when `liggghts` is not installed).
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <numbers>
@@ -69,8 +70,11 @@ TEST(LiggghtsExport, ConeStlIsTheConeWithOutwardNormals) {
     for (const auto& v : f.v) {
       const double r = std::hypot(v[0], v[1]);
       EXPECT_LE(r, cone.radius * (1 + 1e-9));
-      if (v[2] < h * 1e-9) EXPECT_NEAR(r, 0.0, 1e-12);  // the tip
-      if (v[2] < h * (1 - 1e-9) && v[2] > h * 1e-9) ADD_FAILURE() << "vertex between tip and rim";
+      if (v[2] < h * 1e-9) {
+        EXPECT_NEAR(r, 0.0, 1e-12);  // the tip
+      } else {
+        EXPECT_NEAR(v[2], h, 1e-12) << "a vertex between tip and rim";
+      }
       cx += v[0] / 3;
       cy += v[1] / 3;
     }
@@ -106,8 +110,10 @@ TEST(LiggghtsExport, DeckMapsTheCase) {
         "mpirun -np N liggghts -in in.granpen", "no twisting resistance"})
     EXPECT_THAT(d.input, HasSubstr(s)) << s;
   EXPECT_THAT(d.input, HasSubstr("variable        Lx equal 0.024\n"));
-  EXPECT_THAT(d.input, HasSubstr("variable        Hlay equal 0.01\n"));
-  EXPECT_THAT(d.input, HasSubstr("timestep        " + std::to_string(c.run.timestep).substr(0, 4)));
+  EXPECT_THAT(d.input, HasSubstr("variable        Hlay equal 0.01 "));
+  char dt[40];
+  std::snprintf(dt, sizeof dt, "timestep        %.10g\n", c.run.timestep);
+  EXPECT_THAT(d.input, HasSubstr(dt));
   // cone friction mu_og = 0.27 (SPHERICAL) between types 1 and 2 in the material stage
   EXPECT_THAT(d.input, HasSubstr("coefficientFriction peratomtypepair 3 0.31 0.27 0.31 0.27 0.27 0.27 0.31 0.27 0.27"));
   // packing stage: mu = 0.30 everywhere, no rolling limit (chi = 0)
