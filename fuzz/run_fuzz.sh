@@ -3,14 +3,16 @@
 # seed corpus, one job at a time; new corpus entries go to a scratch folder (the kept corpus
 # stays small), crashing inputs to fuzz/crashes/<target>/. Prints one line per target:
 #   <target> <executions> <seconds> <status>
-# Not run in CI (docs/reliability.md records the counts).
+# FUZZ_MAX_TIME=SECONDS also stops each target after that long (libFuzzer -max_total_time; the
+# line then shows the executions actually run). Not run in CI (docs/reliability.md records the
+# counts).
 set -uo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 build=${1:-build-fuzz}
 runs=${2:-1000000}
 shift 2 2>/dev/null || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(toml_reader material csv dem_case dump checkpoint study force_csv)
+[ ${#targets[@]} -gt 0 ] || targets=(toml_reader material csv dem_case dump checkpoint snapshot study force_csv)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 for t in "${targets[@]}"; do
@@ -20,8 +22,10 @@ for t in "${targets[@]}"; do
   mkdir -p "$work/$t" "$here/crashes/$t"
   start=$(date +%s)
   max_len=4096
-  [ "$t" = checkpoint ] && max_len=16384
-  "$exe" -runs="$runs" -max_len=$max_len -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  case $t in checkpoint|snapshot) max_len=16384 ;; esac
+  limit=()
+  [ -n "${FUZZ_MAX_TIME:-}" ] && limit=(-max_total_time="$FUZZ_MAX_TIME")
+  "$exe" -runs="$runs" "${limit[@]}" -max_len=$max_len -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$here/crashes/$t/" "$work/$t" "$here/corpus/$t" > "$work/$t.log" 2>&1
   rc=$?
   secs=$(( $(date +%s) - start ))

@@ -1,11 +1,16 @@
 #pragma once
 // Fuzz targets of the DEM input files: case files (dem/case.hpp), LIGGGHTS/LAMMPS dumps
-// (dem/layer.hpp) and penetration checkpoints (dem/workflow.hpp). See fuzz/targets.hpp.
+// (dem/layer.hpp), penetration checkpoints (dem/workflow.hpp) and DEM snapshots
+// (dem/snapshot.hpp). See fuzz/targets.hpp.
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include "dem/case.hpp"
 #include "dem/layer.hpp"
+#include "dem/snapshot.hpp"
 #include "dem/workflow.hpp"
 #include "fuzz/targets.hpp"
 
@@ -49,6 +54,38 @@ inline void checkpoint_one(const std::string& bytes) {
     sys.deserialize(bytes, pos);
     for (int k = 0; k < 3; ++k) sys.step();
   });
+}
+
+/// The last 8 bytes of `bytes` replaced by the 64-bit FNV-1a hash of the bytes before them
+/// (the trailer of the snapshot format, dem/snapshot.hpp), so that a mutated file also gets
+/// past the checksum to the field checks behind it. Shorter inputs are returned unchanged.
+inline std::string with_fnv1a_trailer(std::string bytes) {
+  if (bytes.size() < sizeof(std::uint64_t)) return bytes;
+  const std::size_t body = bytes.size() - sizeof(std::uint64_t);
+  std::uint64_t h = 14695981039346656037ull;
+  for (std::size_t k = 0; k < body; ++k) {
+    h ^= static_cast<unsigned char>(bytes[k]);
+    h *= 1099511628211ull;
+  }
+  std::memcpy(bytes.data() + body, &h, sizeof(h));
+  return bytes;
+}
+
+/// A DEM snapshot (`granpen fields` input): the bytes as read from a file, the same bytes with
+/// a valid checksum (decode_snapshot's length, finiteness and index checks), and the bytes as
+/// the --snapshot-depths list.
+inline void snapshot_one(const std::string& bytes) {
+  static const std::filesystem::path path = scratch_file("snapshot");
+  write_bytes(path, bytes);
+  expect_granpen_errors_only([&] { (void)dem::read_snapshot(path); });
+  expect_granpen_errors_only([&] {
+    const dem::Snapshot s = dem::decode_snapshot(with_fnv1a_trailer(bytes), "fuzz-snapshot.bin");
+    // What a reader of the snapshot does next: every contact index must be usable.
+    for (const auto& c : s.contacts)
+      if (c.j != dem::SnapshotContact::kFloor && c.j != dem::SnapshotContact::kCone)
+        (void)(s.x.at(c.i) - s.x.at(c.j));
+  });
+  expect_granpen_errors_only([&] { (void)dem::parse_snapshot_depths(bytes, 1.0); });
 }
 
 }  // namespace granpen::fuzz

@@ -29,6 +29,7 @@ const std::map<std::string, std::function<void(const std::string&)>>& targets() 
       {"csv", fuzz::csv_one},                 {"dem_case", fuzz::dem_case_one},
       {"dump", fuzz::dump_one},               {"study", fuzz::study_one},
       {"force_csv", fuzz::force_csv_one},     {"checkpoint", fuzz::checkpoint_one},
+      {"snapshot", fuzz::snapshot_one},
   };
   return t;
 }
@@ -65,7 +66,7 @@ TEST_P(FuzzReplay, CorpusAndKeptCrashesAreAnsweredCleanly) {
 
 INSTANTIATE_TEST_SUITE_P(Targets, FuzzReplay,
                          ::testing::Values("toml_reader", "material", "csv", "dem_case", "dump",
-                                           "study", "force_csv", "checkpoint"));
+                                           "study", "force_csv", "checkpoint", "snapshot"));
 
 }  // namespace
 }  // namespace granpen::test
