@@ -1,7 +1,7 @@
 // The bad-input matrix of issue 7 (docs/reliability.md has it as a table): for `granpen model`,
-// `invert`, `field`, `dem` and `compare`, every case below (a value out of its range, a unit
-// like "28.6 parsecs", an unknown key, an empty file, binary garbage, 1e308, NaN / inf, a
-// negative count) must give
+// `invert`, `field`, `dem`, `dem export-liggghts`, `fields` and `compare`, every case below (a
+// value out of its range, a unit like "28.6 parsecs", an unknown key, an empty file, binary
+// garbage, 1e308, NaN / inf, a negative count) must give
 //   - a non-zero exit,
 //   - one line of message naming the parameter (CLI11's own usage errors add its one-line hint
 //     "Run with --help for more information."; that second line is allowed and nothing else),
@@ -97,6 +97,7 @@ const fs::path& fixtures() {
     };
     put("empty.toml", "");
     put("empty.csv", "");
+    put("empty.bin", "");
     std::string garbage;
     for (int i = 0; i < 512; ++i) garbage.push_back(static_cast<char>((i * 7919 + 13) % 256));
     put("garbage.bin", garbage);
@@ -269,6 +270,25 @@ const Case kCases[] = {
     {"dem_import_empty", "dem import FIX/empty.toml -o out", "empty.toml"},
     {"dem_import_garbage", "dem import FIX/garbage.bin -o out", "garbage.bin"},
     {"dem_import_missing", "dem import FIX/none.dump -o out", "none.dump"},
+    // granpen dem export-liggghts: the case file and the deck options.
+    {"export_case_garbage", "dem export-liggghts FIX/garbage.bin out", "garbage.bin"},
+    {"export_case_unknown", "dem export-liggghts FIX/dem_unknown.toml out", "cone.speeed"},
+    {"export_case_nan", "dem export-liggghts FIX/dem_nan.toml out", "rayleigh"},
+    {"export_segments_small", "dem export-liggghts " GRANPEN_SOURCE_DIR "/cases/study/tiny_dem.toml out --segments 3", "--segments = 3"},
+    {"export_segments_huge", "dem export-liggghts " GRANPEN_SOURCE_DIR "/cases/study/tiny_dem.toml out --segments 1e308", "--segments"},
+    {"export_depth_negative", "dem export-liggghts " GRANPEN_SOURCE_DIR "/cases/study/tiny_dem.toml out --depth -1mm", "stop depth"},
+    {"export_depth_parsecs", "dem export-liggghts " GRANPEN_SOURCE_DIR "/cases/study/tiny_dem.toml out --depth '3 parsecs'", "stop depth"},
+    // granpen fields: the snapshot file and the options.
+    {"fields_snapshot_missing", "fields FIX/none.bin -o out", "none.bin"},
+    {"fields_snapshot_empty", "fields FIX/empty.bin -o out", "empty.bin"},
+    {"fields_snapshot_garbage", "fields FIX/garbage.bin -o out", "garbage.bin"},
+    {"fields_phi_range", "fields FIX/garbage.bin -o out --phi 95deg", "friction angle phi = 95 deg"},
+    {"fields_width_parsecs", "fields FIX/garbage.bin -o out --width '1 parsecs'", "coarse-graining width w"},
+    {"fields_width_zero", "fields FIX/garbage.bin -o out --width 0", "coarse-graining width w = 0"},
+    {"fields_psi_one", "fields FIX/garbage.bin -o out --psi 1", "packing fraction psi = 1"},
+    {"fields_cohesion_nan", "fields FIX/garbage.bin -o out --cohesion nan", "cohesion c"},
+    {"fields_n_negative", "fields FIX/garbage.bin -o out --n -3", "slip-line refinement n = -3"},
+    {"fields_grid_n_zero", "fields FIX/garbage.bin -o out --grid-n 0", "grid points across r = 0"},
     // granpen compare: study files.
     {"compare_empty", "compare FIX/empty.toml", "empty.toml"},
     {"compare_garbage", "compare FIX/garbage.bin", "garbage.bin"},
