@@ -394,10 +394,11 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
       const double ri = rad[i];
       Vec3 fi, ti;
       lo = std::min(lo, i);
-      std::size_t top = i;
+      // rows are sorted (rebuild sorts them, remove_if keeps the order, deserialize checks it):
+      // the last j of the row is its largest
+      const std::size_t top = start[i + 1] > start[i] ? nj[start[i + 1] - 1] : i;
       for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
         const std::uint32_t j = nj[k];
-        top = std::max<std::size_t>(top, j);
         double* h = hist + k * stride;
         const Vec3 d{wrap_delta(xi.x - px[j], lx), wrap_delta(xi.y - py[j], ly), xi.z - pz[j]};
         const double rsq = dot(d, d);
@@ -874,7 +875,8 @@ void System::deserialize(const std::string& in, std::size_t& pos) {
     throw FileError("checkpoint is corrupted (neighbour list)");
   for (std::size_t i = 0; i < n; ++i) {
     for (std::uint32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k)
-      if (nbr_j_[k] <= i || nbr_j_[k] >= n) throw FileError("checkpoint is corrupted (neighbour list)");
+      if (nbr_j_[k] <= i || nbr_j_[k] >= n || (k > nbr_start_[i] && nbr_j_[k] <= nbr_j_[k - 1]))
+        throw FileError("checkpoint is corrupted (neighbour list)");
     if (!(p_.radius[i] > 0.0 && p_.mass[i] > 0.0 && inv_mass_[i] >= 0.0 && inv_inertia_[i] >= 0.0) ||
         !std::isfinite(p_.x[i] + p_.y[i] + p_.z[i] + p_.radius[i] + p_.mass[i]))
       throw FileError("checkpoint is corrupted (particle " + std::to_string(i) + ")");
