@@ -112,7 +112,7 @@ const Registration reg{"fields", 35, [](CLI::App& parent) -> Runner {
   sub->add_option("--face-bins", o->face_bins, "radial bins of the DEM cone-face traction (default 8)");
   sub->add_option("--moving-fraction", o->moving, "plastic indicator: |V| > this x cone speed (default 0.05)");
   sub->add_option("--with-cone-fraction", o->with_cone,
-                  "stagnant indicator: V_z > this x cone speed (default 0.8)");
+                  "stagnant indicator: V_z > this x cone speed (default 0.5)");
   return [o] { return run(*o); };
 }};
 

@@ -19,7 +19,8 @@ namespace granpen::compare {
 
 /// Indicator thresholds (fractions of the cone speed U), defaults of `granpen fields`.
 inline constexpr double kDefaultMovingFraction = 0.05;     // plastic: |V| > 0.05 U
-inline constexpr double kDefaultWithConeFraction = 0.8;    // moving with the cone: V_z > 0.8 U
+// Moving with the cone: V_z > 0.5 U (the 0.5 contour of a smoothed velocity step is the step).
+inline constexpr double kDefaultWithConeFraction = 0.5;
 
 struct FieldsOptions {
   double width = 0.0;  // coarse-graining width w [m]; 0: one mean grain diameter
