@@ -1,5 +1,6 @@
 // `granpen dem`: the DEM engine. Nested subcommands:
 //   pack CASE.toml            random insertion, settling, switch, relax, trim -> layer.dump
+//                             (pack, penetrate and repose: checkpoint.bin, --resume DIR)
 //   penetrate CASE.toml --layer L   cone penetration -> force_depth.csv, summary.json
 //   import DUMP               statistics of a LIGGGHTS/LAMMPS dump (+ VTP for ParaView)
 //   repose CASE.toml          sand pile on a disk (Fig. 3) -> angle of repose, pile.vtp
@@ -51,9 +52,16 @@ dem::RunControl control(const DemOptions& o) {
   std::signal(SIGTERM, on_signal);
   if (!o.quiet && isatty(fileno(stderr))) {
     ctl.progress = [](const dem::Progress& p) {
-      std::fprintf(stderr, "\r%s: %lld/%lld steps, %.0f steps/s, %zu particles, ETA %.0f s   ",
-                   p.phase.c_str(), static_cast<long long>(p.done), static_cast<long long>(p.total),
-                   p.steps_per_second, p.particles, p.eta_seconds);
+      // "\033[K" clears the rest of the line (the previous report may have been longer)
+      if (p.total > 0)
+        std::fprintf(stderr, "\r%s: %lld/%lld steps, %.0f steps/s, %zu particles, ETA %.0f s%s%s\033[K",
+                     p.phase.c_str(), static_cast<long long>(p.done), static_cast<long long>(p.total),
+                     p.steps_per_second, p.particles, p.eta_seconds, p.detail.empty() ? "" : ", ",
+                     p.detail.c_str());
+      else  // settling and pouring: the end is a rest criterion, not a step count
+        std::fprintf(stderr, "\r%s: step %lld, %.0f steps/s, %zu particles%s%s\033[K", p.phase.c_str(),
+                     static_cast<long long>(p.done), p.steps_per_second, p.particles,
+                     p.detail.empty() ? "" : ", ", p.detail.c_str());
       std::fflush(stderr);
     };
   }
@@ -66,11 +74,20 @@ dem::DemCase load(const DemOptions& o) {
   return c;
 }
 
+int interrupted(const std::string& command, std::int64_t steps, const DemOptions& o) {
+  std::cerr << "granpen dem " << command << ": interrupted after " << steps
+            << " steps; checkpoint written, continue with --resume " << o.out << "\n";
+  return kExitInterrupted;
+}
+
 int run_pack(const DemOptions& o) {
   const dem::DemCase c = load(o);
   const auto ctl = control(o);
-  const dem::PackResult r = dem::pack(c, ctl);
+  dem::ResumeOptions opt;
+  if (!o.resume.empty()) opt.resume_dir = o.resume;
+  const dem::PackResult r = dem::pack(c, ctl, opt);
   if (ctl.progress) std::cerr << "\n";
+  if (r.interrupted) return interrupted("pack", r.steps, o);
   std::cout << "inserted " << r.inserted << ", kept " << r.kept << " particles\n"
             << "packing fraction " << r.stats.packing_fraction << ", free surface "
             << r.stats.free_surface * 1e3 << " mm\n"
@@ -91,11 +108,7 @@ int run_penetrate(const DemOptions& o) {
     opt.snapshot_depths = dem::parse_snapshot_depths(o.snapshot_depths, o.depth.value_or(c.cone.final_depth()));
   const dem::PenetrateResult r = dem::penetrate(c, layer, ctl, opt);
   if (ctl.progress) std::cerr << "\n";
-  if (r.interrupted) {
-    std::cerr << "granpen dem penetrate: interrupted after " << r.steps
-              << " steps; checkpoint written, continue with --resume " << o.out << "\n";
-    return kExitInterrupted;
-  }
+  if (r.interrupted) return interrupted("penetrate", r.steps, o);
   std::cout << r.particles << " particles, " << r.steps << " steps in " << r.wall_seconds << " s ("
             << r.particle_steps_per_second << " particle-steps/s)\n";
   if (!r.rows.empty())
@@ -120,8 +133,11 @@ int run_import(const DemOptions& o) {
 int run_repose(const DemOptions& o) {
   const dem::DemCase c = load(o);
   const auto ctl = control(o);
-  const dem::ReposeResult r = dem::repose(c, ctl);
+  dem::ResumeOptions opt;
+  if (!o.resume.empty()) opt.resume_dir = o.resume;
+  const dem::ReposeResult r = dem::repose(c, ctl, opt);
   if (ctl.progress) std::cerr << "\n";
+  if (r.interrupted) return interrupted("repose", r.steps, o);
   constexpr double kDeg = 180.0 / 3.14159265358979323846;
   std::cout << "poured " << r.poured << ", " << r.on_disk << " on the disk of radius "
             << c.repose.disk_radius * 1e3 << " mm\npile height " << r.pile_height * 1e3
@@ -143,6 +159,7 @@ const Registration reg{"dem", 40, [](CLI::App& parent) -> Runner {
   };
   auto* pk = sub->add_subcommand("pack", "random insertion, settling, relax, trim (section 2.3)");
   pk->add_option("case", o->case_file, "DEM case TOML (docs/dem-case.md)")->required();
+  pk->add_option("--resume", o->resume, "continue the run checkpointed in this folder");
   common(pk);
   auto* pe = sub->add_subcommand("penetrate", "cone penetration at constant speed");
   pe->add_option("case", o->case_file, "DEM case TOML (docs/dem-case.md)")->required();
@@ -157,6 +174,7 @@ const Registration reg{"dem", 40, [](CLI::App& parent) -> Runner {
   im->add_option("--out,-o", o->out, "output folder");
   auto* rp = sub->add_subcommand("repose", "sand pile poured on a disk: angle of repose (Fig. 3)");
   rp->add_option("case", o->case_file, "DEM case TOML (docs/dem-case.md, [repose])")->required();
+  rp->add_option("--resume", o->resume, "continue the run checkpointed in this folder");
   common(rp);
   const NestedCommand ex = add_dem_export_liggghts(*sub);  // app/cmd_dem_export.cpp
   return [o, pk, pe, im, rp, ex]() -> int {

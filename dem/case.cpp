@@ -158,7 +158,11 @@ const std::vector<ParamSpec> kBox{kWidthX, kWidthY, kHeight, kLayer};
 const std::vector<ParamSpec> kPack{kSeed,     kInsertFraction, kPackFriction, kPackChi,
                                    kRestVelocity, kMinRelax,   kMaxTime,      kTargetFraction};
 const std::vector<ParamSpec> kCone{kHalfAngle, kRadius, kSpeed, kShaft, kGap, kStopDepth, kConeRelax};
-const std::vector<ParamSpec> kRepose{kDiskRadius, kPourHeight, kPourRadius, kReposeCount};
+const ParamSpec kDropHeight{"drop_height", "drop height", D::kLength, "mm", Range::positive(),
+                            std::nullopt,
+                            "pour from a 2 d_max column this far above the resting pile, raised "
+                            "with it (default: the fixed column of pour_height)"};
+const std::vector<ParamSpec> kRepose{kDiskRadius, kPourHeight, kPourRadius, kReposeCount, kDropHeight};
 const std::vector<ParamSpec> kRun{kTimestep,       kRayleighFraction, kGravity,    kSkin,
                                   kForceInterval,  kVtkInterval,      kCheckpointInterval,
                                   kMaxOverlap};
@@ -357,6 +361,7 @@ DemCase parse_case(std::string_view text, const std::string& source,
   rp2.pour_height = value_or(rr, kPourHeight, 3.0 * rp2.disk_radius);
   rp2.pour_radius = value_or(rr, kPourRadius, rp2.disk_radius / 3.0);
   rp2.particles = static_cast<std::int64_t>(rr.quantity(kReposeCount));
+  rp2.drop_height = rr.optional_quantity(kDropHeight);
 
   // [run]
   const TomlReader rn = r.section("run");

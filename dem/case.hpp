@@ -85,6 +85,9 @@ struct ReposeSpec {
   double pour_height = 0.0;    // top of the pouring column [m]
   double pour_radius = 0.0;    // radius of the pouring column [m]
   std::int64_t particles = 0;
+  // Set: a low column (2 d_max tall) whose bottom is this far above the top of the resting
+  // pile, raised as the pile grows; unset: the fixed column pour_height/2..pour_height [m]
+  std::optional<double> drop_height;
 };
 
 struct RunSpec {

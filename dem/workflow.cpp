@@ -1,6 +1,7 @@
 #include "dem/workflow.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -8,6 +9,7 @@
 #include <limits>
 #include <numeric>
 #include <string_view>
+#include <type_traits>
 
 #include "core/atomic_file.hpp"
 #include "core/citations.hpp"
@@ -23,6 +25,8 @@ using Clock = std::chrono::steady_clock;
 constexpr double kProgressEvery = 1.0;          // [s] wall time between progress reports
 constexpr double kInsertionMargin = 1.08;       // extra grains inserted, removed by the trim
 constexpr double kRestCheckEvery = 2.0e-3;      // [s] simulated time between rest checks
+constexpr double kDropColumn = 2.0;             // raised pouring column: height in d_max
+constexpr double kSettledFraction = 0.1;        // resting grain: speed < this x sqrt(g d_max)
 constexpr char kCheckpointMagic[] = "GRANPEN-DEM-CHECKPOINT";
 
 // 64-bit FNV-1a over the checkpoint's bytes (Fowler, Noll & Vo): detects truncation and
@@ -55,6 +59,8 @@ class Reporter {
   Reporter(const RunControl& ctl, std::string phase, std::int64_t total, std::int64_t done0)
       : ctl_(ctl), phase_(std::move(phase)), total_(total), done0_(done0), t0_(Clock::now()),
         last_(t0_) {}
+  /// What the run waits for (shown after the counts); kept until replaced.
+  void set_detail(std::string detail) { detail_ = std::move(detail); }
   void tick(std::int64_t done, std::size_t n, bool force = false) {
     if (!ctl_.progress) return;
     const auto now = Clock::now();
@@ -66,16 +72,20 @@ class Reporter {
     p.done = done;
     p.total = total_;
     p.particles = n;
+    p.detail = detail_;
     p.steps_per_second = el > 0.0 ? static_cast<double>(done - done0_) / el : 0.0;
-    p.eta_seconds = p.steps_per_second > 0.0 ? static_cast<double>(total_ - done) / p.steps_per_second : 0.0;
+    p.eta_seconds = p.steps_per_second > 0.0 && total_ > 0
+                        ? static_cast<double>(total_ - done) / p.steps_per_second
+                        : 0.0;
     ctl_.progress(p);
   }
 
  private:
   const RunControl& ctl_;
   std::string phase_;
-  std::int64_t total_, done0_;
+  std::int64_t total_, done0_;  // total 0: not known in advance (settling, pouring)
   Clock::time_point t0_, last_;
+  std::string detail_;
 };
 
 double seconds_since(Clock::time_point t0) {
@@ -109,23 +119,128 @@ nlohmann::json case_json(const DemCase& c, const ContactModel& m) {
           {"gravity_m_per_s2", c.run.gravity}};
 }
 
-/// Runs until the bed is at rest (rms speed below the threshold) after at least `min_time`.
-void settle(System& sys, const DemCase& c, const RunControl& ctl, const std::string& phase,
-            double min_time) {
+std::string mm_per_s(double v) { return format_number(v * 1e3) + " mm/s"; }
+
+/// One settling phase of `pack`: steps on from step `k0` of the phase until the bed is at rest
+/// (rms speed below pack.rest_velocity, checked every kRestCheckEvery) after at least
+/// `min_time`. `after_step(k)` runs after every step that did not end the phase; when it
+/// returns true (stop requested, checkpoint written) settle returns false.
+bool settle(System& sys, const DemCase& c, const RunControl& ctl, const std::string& phase,
+            double min_time, std::int64_t k0, const std::function<bool(std::int64_t)>& after_step) {
   const double dt = c.run.timestep;
   const auto check = std::max<std::int64_t>(1, std::llround(kRestCheckEvery / dt));
   const auto min_steps = std::llround(min_time / dt);
   const auto max_steps = std::llround(c.pack.max_time / dt);
-  Reporter rep(ctl, phase, max_steps, 0);
-  for (std::int64_t k = 1; k <= max_steps; ++k) {
+  Reporter rep(ctl, phase, 0, k0);
+  for (std::int64_t k = k0 + 1; k <= max_steps; ++k) {
     sys.step();
+    if (k % check == 0) {
+      const double v = sys.rms_speed();
+      if (k >= min_steps && v < c.pack.rest_velocity) return true;
+      rep.set_detail("t = " + format_number(static_cast<double>(k) * dt) + " s of at most " +
+                     format_number(c.pack.max_time) + " s, rms speed " + mm_per_s(v) +
+                     ", at rest below " + mm_per_s(c.pack.rest_velocity));
+    }
     rep.tick(k, sys.particles().size());
-    if (k % check == 0 && k >= min_steps && sys.rms_speed() < c.pack.rest_velocity) return;
+    if (after_step && after_step(k)) return false;
   }
   throw ComputeError(phase + ": the bed is not at rest after " + format_number(c.pack.max_time) +
                      " s (rms speed " + format_number(sys.rms_speed() * 1e3) +
                      " mm/s > pack.rest_velocity " + format_number(c.pack.rest_velocity * 1e3) +
                      " mm/s); raise pack.max_time or pack.rest_velocity");
+}
+
+// The checkpoint envelope shared by pack, repose and penetrate (kCheckpointVersion 2):
+//   magic '\0' | version u32 | fingerprint (u64 length, bytes) | the workflow's records |
+//   System::serialize | FNV-1a checksum u64 of every preceding byte.
+// The fingerprint starts with the command for pack and repose ("pack|", "repose|"), so a
+// checkpoint of one command is refused by another.
+class CheckpointWriter {
+ public:
+  explicit CheckpointWriter(const std::string& fingerprint) : out_(kCheckpointMagic) {
+    out_.push_back('\0');
+    put(kCheckpointVersion);
+    put(static_cast<std::uint64_t>(fingerprint.size()));
+    out_ += fingerprint;
+  }
+  template <class T>
+  void put(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    out_.append(reinterpret_cast<const char*>(&v), sizeof(v));
+  }
+  /// Appends the system state and the checksum, then writes the file atomically.
+  void finish(const std::filesystem::path& path, const System& sys) {
+    sys.serialize(out_);
+    put(checkpoint_checksum(out_));
+    write_file_atomic(path, out_);
+  }
+
+ private:
+  std::string out_;
+};
+
+class CheckpointReader {
+ public:
+  /// Reads `path` and checks its magic, version and checksum (FileError naming the file) and
+  /// its fingerprint (InputError: "belongs to another <what>").
+  CheckpointReader(const std::filesystem::path& path, const std::string& fingerprint,
+                   const std::string& what)
+      : in_(read_text_file(path)), where_(path.string() + ": ") {
+    const std::string magic(kCheckpointMagic);
+    if (in_.size() < magic.size() + 1 || in_.compare(0, magic.size(), magic) != 0 ||
+        in_[magic.size()] != '\0')
+      throw FileError(where_ + "not a granpen DEM checkpoint");
+    pos_ = magic.size() + 1;
+    std::uint32_t version = 0;
+    if (sizeof(version) > in_.size() - pos_) throw FileError(where_ + "checkpoint is truncated");
+    std::memcpy(&version, in_.data() + pos_, sizeof(version));
+    pos_ += sizeof(version);
+    if (version != kCheckpointVersion)
+      throw FileError(where_ + "checkpoint version " + std::to_string(version) +
+                      ", this granpen reads version " + std::to_string(kCheckpointVersion));
+    // The checksum covers every byte before it: a truncated or corrupted file is refused
+    // here, before anything of it is used.
+    std::uint64_t stored = 0;
+    if (in_.size() - pos_ < sizeof(stored)) throw FileError(where_ + "checkpoint is truncated");
+    end_ = in_.size() - sizeof(stored);
+    std::memcpy(&stored, in_.data() + end_, sizeof(stored));
+    if (stored != checkpoint_checksum(std::string_view(in_.data(), end_)))
+      throw FileError(where_ + "checkpoint is truncated or corrupted (checksum mismatch)");
+    std::uint64_t len = 0;
+    get(len);
+    if (len > end_ - pos_) throw FileError(where_ + "checkpoint is corrupted (fingerprint past its end)");
+    const std::string fp = in_.substr(pos_, len);
+    pos_ += len;
+    if (fp != fingerprint) throw InputError(where_ + "checkpoint belongs to another " + what + " (" + fp + ")");
+  }
+  template <class T>
+  void get(T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    if (sizeof(v) > end_ - pos_) throw FileError(where_ + "checkpoint is corrupted (record past its end)");
+    std::memcpy(&v, in_.data() + pos_, sizeof(v));
+    pos_ += sizeof(v);
+  }
+  [[nodiscard]] std::size_t left() const { return end_ - pos_; }
+  [[nodiscard]] const std::string& where() const { return where_; }
+  /// The system state (into a System built with the run's contact model); nothing may follow.
+  void read_system(System& sys) {
+    try {
+      sys.deserialize(in_.substr(0, end_), pos_);
+    } catch (const FileError& e) {
+      throw FileError(where_ + e.what());
+    }
+    if (pos_ != end_) throw FileError(where_ + "checkpoint is corrupted (trailing bytes)");
+  }
+
+ private:
+  std::string in_;
+  std::string where_;
+  std::size_t pos_ = 0, end_ = 0;
+};
+
+std::int64_t steps_between(double interval, double dt) {
+  return interval > 0.0 ? std::max<std::int64_t>(1, std::llround(interval / dt))
+                        : std::numeric_limits<std::int64_t>::max();
 }
 
 }  // namespace
@@ -204,7 +319,18 @@ Particles random_insertion(const DemCase& c, std::size_t count, double height, s
   return p;
 }
 
-PackResult pack(const DemCase& c, const RunControl& ctl) {
+namespace {
+
+std::string pack_fingerprint(const DemCase& c, std::size_t inserted) {
+  return "pack|" + c.name + "|" + std::to_string(inserted) + "|" + std::to_string(c.pack.seed) + "|" +
+         format_number(c.run.timestep) + "|" + packing_model(c).describe() + "|" +
+         material_model(c).describe() + "|" + format_number(c.box.layer_height) + "|" +
+         format_number(c.pack.rest_velocity);
+}
+
+}  // namespace
+
+PackResult pack(const DemCase& c, const RunControl& ctl, const ResumeOptions& opt) {
   const auto t0 = Clock::now();
   PackResult res;
   const auto& ps = c.particles;
@@ -217,28 +343,75 @@ PackResult pack(const DemCase& c, const RunControl& ctl) {
   Particles p = random_insertion(c, count, c.box.height, c.pack.seed);
   res.inserted = p.size();
 
-  System sys(system_config(c, ctl.threads), packing_model(c), std::move(p));
-  settle(sys, c, ctl, "pack: settle", 0.0);
-  sys.set_model(material_model(c));
-  settle(sys, c, ctl, "pack: relax", c.pack.min_relax_time);
+  // Three phases (section 2.3): settle with the packing parameters; switch to the material
+  // and relax; trim at the layer height and relax again. A checkpoint holds the phase and
+  // its step count; the switch and the trim happen at the start of their phase.
+  constexpr std::uint32_t kPhases = 3;
+  const std::array<ContactModel, kPhases> models{packing_model(c), material_model(c), material_model(c)};
+  const std::array<std::string, kPhases> names{"pack: settle", "pack: relax", "pack: relax after trim"};
+  const std::array<double, kPhases> min_time{0.0, c.pack.min_relax_time, c.pack.min_relax_time};
+  const std::string fp = pack_fingerprint(c, res.inserted);
+  std::uint32_t phase = 0;
+  std::int64_t k0 = 0;
+  std::optional<System> sys;
+  if (opt.resume_dir) {
+    CheckpointReader in(*opt.resume_dir / "checkpoint.bin", fp, "case or run (this is dem pack)");
+    in.get(phase);
+    in.get(k0);
+    if (phase >= kPhases || k0 < 1)
+      throw FileError(in.where() + "checkpoint is corrupted (packing phase out of range)");
+    sys.emplace(system_config(c, ctl.threads), models[phase], Particles{});
+    in.read_system(*sys);
+    res.resumed = true;
+  } else {
+    sys.emplace(system_config(c, ctl.threads), models[0], std::move(p));
+  }
+  const auto ck_steps = steps_between(c.run.checkpoint_interval, c.run.timestep);
+  const std::filesystem::path ck = ctl.out_dir / "checkpoint.bin";
+  std::uint32_t cur = phase;
+  auto after_step = [&](std::int64_t k) {
+    const bool stop = ctl.stop_requested && ctl.stop_requested();
+    if (sys->steps() % ck_steps == 0 || stop) {
+      CheckpointWriter w(fp);
+      w.put(cur);
+      w.put(k);
+      w.finish(ck, *sys);
+    }
+    return stop;
+  };
   const double h = c.box.layer_height;
-  sys.remove_if([&sys, h](std::size_t i) { return sys.particles().z[i] > h; });
-  sys.compute_forces();
-  settle(sys, c, ctl, "pack: relax after trim", c.pack.min_relax_time);
+  for (cur = phase; cur < kPhases; ++cur) {
+    const std::int64_t start = cur == phase ? k0 : 0;
+    if (start == 0 && cur == 1) sys->set_model(models[1]);
+    if (start == 0 && cur == 2) {
+      System& s = *sys;
+      s.remove_if([&s, h](std::size_t i) { return s.particles().z[i] > h; });
+      s.compute_forces();
+    }
+    if (!settle(*sys, c, ctl, names[cur], min_time[cur], start, after_step)) {
+      res.interrupted = true;
+      res.kept = sys->particles().size();
+      res.simulated_time = sys->time();
+      res.steps = sys->steps();
+      res.wall_seconds = seconds_since(t0);
+      return res;
+    }
+  }
 
-  res.kept = sys.particles().size();
-  res.stats = layer_stats(sys.particles(), c.box.width_x, c.box.width_y);
-  res.simulated_time = sys.time();
-  res.steps = sys.steps();
+  res.kept = sys->particles().size();
+  res.stats = layer_stats(sys->particles(), c.box.width_x, c.box.width_y);
+  res.simulated_time = sys->time();
+  res.steps = sys->steps();
   res.wall_seconds = seconds_since(t0);
   res.layer_file = ctl.out_dir / "layer.dump";
-  write_dump(res.layer_file, sys.particles(), c.box.width_x, c.box.width_y, c.box.height, sys.steps());
-  write_vtp(ctl.out_dir / "layer.vtp", sys.particles());
+  write_dump(res.layer_file, sys->particles(), c.box.width_x, c.box.width_y, c.box.height, sys->steps());
+  write_vtp(ctl.out_dir / "layer.vtp", sys->particles());
   res.summary = {{"version", kVersion},
                  {"citations", citations_json(material_model(c).citations())},
                  {"command", "dem pack"},
                  {"case", case_json(c, material_model(c))},
                  {"threads", ctl.threads},
+                 {"resumed", res.resumed},
                  {"inserted", res.inserted},
                  {"kept", res.kept},
                  {"packing_fraction", res.stats.packing_fraction},
@@ -253,7 +426,18 @@ PackResult pack(const DemCase& c, const RunControl& ctl) {
   return res;
 }
 
-ReposeResult repose(const DemCase& c, const RunControl& ctl) {
+namespace {
+
+std::string repose_fingerprint(const DemCase& c) {
+  return "repose|" + c.name + "|" + std::to_string(c.repose.particles) + "|" + std::to_string(c.pack.seed) +
+         "|" + format_number(c.run.timestep) + "|" + material_model(c).describe() + "|" +
+         format_number(c.repose.disk_radius) + "|" + format_number(c.repose.pour_height) + "|" +
+         format_number(c.repose.pour_radius) + "|" + format_number(c.pack.rest_velocity);
+}
+
+}  // namespace
+
+ReposeResult repose(const DemCase& c, const RunControl& ctl, const ResumeOptions& opt) {
   const auto t0 = Clock::now();
   ReposeResult res;
   const auto& ps = c.particles;
@@ -263,14 +447,19 @@ ReposeResult repose(const DemCase& c, const RunControl& ctl) {
   const double width = 2.0 * disk_r + 8.0 * dmax;  // grains on the disk never meet their images
   const double cx = 0.5 * width, cy = 0.5 * width;
   const double pour_r = std::min(rp.pour_radius, disk_r);
-  const double z_top = rp.pour_height, z_lo = 0.5 * rp.pour_height;
+  // Fixed column: pour_height/2 .. pour_height. Raised column (repose.drop_height): kDropColumn
+  // d_max tall, its bottom drop_height above the resting pile (set before every batch).
+  const bool raised = rp.drop_height.has_value();
+  const double z_top = raised ? kDropColumn * dmax : rp.pour_height;
+  const double z_lo = raised ? 0.0 : 0.5 * rp.pour_height;
   if (pour_r < dmax)
     throw InputError("repose.pour_radius " + format_number(pour_r * 1e3) +
                      " mm is smaller than the largest diameter " + format_number(dmax * 1e3) + " mm");
   if (z_top - z_lo < dmax)
     throw InputError("repose.pour_height " + format_number(z_top * 1e3) + " mm leaves no room for a pouring column");
 
-  // Sites of the pouring column: a grid of edge d_max inside the cylinder, z in [z_lo, z_top].
+  // Sites of the pouring column: a grid of edge d_max inside the cylinder, z in [z_lo, z_top]
+  // (relative to the column's bottom col_lo below).
   std::vector<Vec3> sites;
   const auto nxy = static_cast<std::ptrdiff_t>(std::floor(pour_r / dmax));
   const auto nzs = static_cast<std::size_t>(std::floor((z_top - z_lo) / dmax));
@@ -279,7 +468,7 @@ ReposeResult repose(const DemCase& c, const RunControl& ctl) {
       for (std::ptrdiff_t ix = -nxy; ix < nxy; ++ix) {
         const double sx = (static_cast<double>(ix) + 0.5) * dmax, sy = (static_cast<double>(iy) + 0.5) * dmax;
         if (std::hypot(sx, sy) + 0.5 * dmax > pour_r) continue;
-        sites.push_back({cx + sx, cy + sy, z_lo + (static_cast<double>(iz) + 0.5) * dmax});
+        sites.push_back({cx + sx, cy + sy, (static_cast<double>(iz) + 0.5) * dmax});
       }
   if (sites.empty()) throw InputError("repose: the pouring column holds no grain; raise repose.pour_radius");
   // Sizes in the case's number ratio, shuffled (deterministic for the seed).
@@ -346,7 +535,20 @@ ReposeResult repose(const DemCase& c, const RunControl& ctl) {
   const auto max_steps_after = std::llround(c.pack.max_time / dt);
   std::size_t next = 0;
   std::int64_t since_last_batch = 0;
-  Reporter rep(ctl, "repose: pour", static_cast<std::int64_t>(count), 0);
+  double col_lo = raised ? base_top + *rp.drop_height : z_lo;  // bottom of the column [m]
+  // The top of the resting pile: the highest top of the poured grains on the disk that move
+  // slower than kSettledFraction sqrt(g d_max) (falling grains excluded), at least the base.
+  const double settled_speed = kSettledFraction * std::sqrt(c.run.gravity * dmax);
+  auto resting_top = [&sys, max_id, cx, cy, disk_r, base_top, settled_speed]() {
+    const auto& q = sys.particles();
+    double top = base_top;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      if (q.id[i] > max_id || std::hypot(q.x[i] - cx, q.y[i] - cy) >= disk_r) continue;
+      const double v2 = q.vx[i] * q.vx[i] + q.vy[i] * q.vy[i] + q.vz[i] * q.vz[i];
+      if (v2 < settled_speed * settled_speed) top = std::max(top, q.z[i] + q.radius[i]);
+    }
+    return top;
+  };
   auto pour_batch = [&]() {
     std::vector<std::size_t> pick(sites.size());
     std::iota(pick.begin(), pick.end(), std::size_t{0});
@@ -361,41 +563,88 @@ ReposeResult repose(const DemCase& c, const RunControl& ctl) {
       more.add(static_cast<std::int64_t>(next) + 1, r,
                ps.density * 4.0 / 3.0 * std::numbers::pi * r * r * r,
                {s0.x + (rng.uniform() - 0.5) * jitter, s0.y + (rng.uniform() - 0.5) * jitter,
-                s0.z + (rng.uniform() - 0.5) * jitter});
+                col_lo + s0.z + (rng.uniform() - 0.5) * jitter});
     }
     sys.add_particles(more);
     res.poured = next;
     since_last_batch = 0;
   };
-  pour_batch();
+  // A checkpoint holds the generator, the pour counters and the system; the setup above
+  // (sites, sizes, base layer) is redone on resume, the system state then replaces it.
+  const std::string fp = repose_fingerprint(c);
+  if (opt.resume_dir) {
+    CheckpointReader in(*opt.resume_dir / "checkpoint.bin", fp, "case or run (this is dem repose)");
+    std::uint64_t next64 = 0;
+    in.get(rng.s);
+    in.get(next64);
+    in.get(since_last_batch);
+    in.get(col_lo);
+    if (next64 > count || since_last_batch < 0 || !std::isfinite(col_lo))
+      throw FileError(in.where() + "checkpoint is corrupted (pour counters out of range)");
+    next = static_cast<std::size_t>(next64);
+    in.read_system(sys);
+    res.poured = next;
+    res.resumed = true;
+  }
+  const auto ck_steps = steps_between(c.run.checkpoint_interval, dt);
+  const std::filesystem::path ck = ctl.out_dir / "checkpoint.bin";
+  Reporter rep(ctl, "repose", 0, sys.steps());
+  auto detail = [&rep, &next, count](const std::string& more) {
+    rep.set_detail("poured " + std::to_string(next) + "/" + std::to_string(count) + " grains" + more);
+  };
+  if (!res.resumed) pour_batch();
+  detail("");
   while (true) {
-    if (ctl.stop_requested && ctl.stop_requested())
-      throw ComputeError("repose: interrupted (no checkpoint for the sand-pile run)");
     sys.step();
     ++since_last_batch;
-    rep.tick(static_cast<std::int64_t>(next), sys.particles().size());
-    if (sys.steps() % check != 0) continue;
-    const double fall_z = -2.0 * dmax;
-    sys.remove_if([&sys, fall_z](std::size_t i) { return sys.particles().z[i] < fall_z; });
-    const auto& p = sys.particles();
-    if (next < count) {
-      double zmax = -std::numeric_limits<double>::infinity();
-      for (std::size_t i = 0; i < p.size(); ++i) zmax = std::max(zmax, p.z[i] + p.radius[i]);
-      if (zmax < z_lo) pour_batch();
-      else if (since_last_batch > max_steps_after)
-        throw ComputeError("repose: the pile reached the pouring column (top " + format_number(zmax * 1e3) +
-                           " mm above " + format_number(z_lo * 1e3) +
-                           " mm); raise repose.pour_height or lower repose.particles");
-      continue;
+    rep.tick(sys.steps(), sys.particles().size());
+    if (sys.steps() % check == 0) {
+      const double fall_z = -2.0 * dmax;
+      sys.remove_if([&sys, fall_z](std::size_t i) { return sys.particles().z[i] < fall_z; });
+      const auto& p = sys.particles();
+      if (next < count) {
+        double zmax = -std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i < p.size(); ++i) zmax = std::max(zmax, p.z[i] + p.radius[i]);
+        const double lo = raised ? resting_top() + *rp.drop_height : z_lo;
+        if (zmax < lo) {  // every grain below the column: room for the next batch
+          col_lo = lo;
+          pour_batch();
+          detail("");
+        } else if (since_last_batch > max_steps_after) {
+          throw ComputeError("repose: the pile reached the pouring column (top " + format_number(zmax * 1e3) +
+                             " mm above " + format_number(lo * 1e3) + " mm) for " +
+                             format_number(c.pack.max_time) + " s; raise repose.pour_height (or set " +
+                             "repose.drop_height) or lower repose.particles");
+        }
+      } else {
+        const double v = rms_poured();
+        if (v < c.pack.rest_velocity) break;
+        if (since_last_batch > max_steps_after)
+          throw ComputeError("repose: the pile is not at rest " + format_number(c.pack.max_time) +
+                             " s after the last batch (rms speed " + format_number(v * 1e3) +
+                             " mm/s > pack.rest_velocity " + format_number(c.pack.rest_velocity * 1e3) +
+                             " mm/s); raise pack.max_time or pack.rest_velocity");
+        detail(", rms speed " + mm_per_s(v) + ", at rest below " + mm_per_s(c.pack.rest_velocity));
+      }
     }
-    if (rms_poured() < c.pack.rest_velocity) break;
-    if (since_last_batch > max_steps_after)
-      throw ComputeError("repose: the pile is not at rest " + format_number(c.pack.max_time) +
-                         " s after the last batch (rms speed " + format_number(rms_poured() * 1e3) +
-                         " mm/s > pack.rest_velocity " + format_number(c.pack.rest_velocity * 1e3) +
-                         " mm/s); raise pack.max_time or pack.rest_velocity");
+    const bool stop = ctl.stop_requested && ctl.stop_requested();
+    if (sys.steps() % ck_steps == 0 || stop) {
+      CheckpointWriter w(fp);
+      w.put(rng.s);
+      w.put(static_cast<std::uint64_t>(next));
+      w.put(since_last_batch);
+      w.put(col_lo);
+      w.finish(ck, sys);
+    }
+    if (stop) {
+      res.interrupted = true;
+      res.simulated_time = sys.time();
+      res.steps = sys.steps();
+      res.wall_seconds = seconds_since(t0);
+      return res;
+    }
   }
-  rep.tick(static_cast<std::int64_t>(next), sys.particles().size(), true);
+  rep.tick(sys.steps(), sys.particles().size(), true);
 
   // Surface profile: highest grain top in radial bins of width d_max over the disk.
   const auto& p = sys.particles();
@@ -447,9 +696,11 @@ ReposeResult repose(const DemCase& c, const RunControl& ctl) {
                  {"command", "dem repose"},
                  {"case", case_json(c, model)},
                  {"threads", ctl.threads},
+                 {"resumed", res.resumed},
                  {"disk_radius_m", disk_r},
                  {"pour_height_m", z_top},
                  {"pour_radius_m", pour_r},
+                 {"drop_height_m", raised ? nlohmann::json(*rp.drop_height) : nlohmann::json(nullptr)},
                  {"poured", res.poured},
                  {"on_disk", res.on_disk},
                  {"pile_height_m", res.pile_height},
@@ -483,83 +734,33 @@ std::string fingerprint(const DemCase& c, std::size_t n) {
 
 void write_checkpoint(const std::filesystem::path& path, const DemCase& c, const System& sys,
                       const PenetrateState& st) {
-  std::string out(kCheckpointMagic);
-  out.push_back('\0');
-  auto put = [&out](const auto& v) { out.append(reinterpret_cast<const char*>(&v), sizeof(v)); };
-  put(kCheckpointVersion);
-  const std::string fp = fingerprint(c, sys.particles().size());
-  put(static_cast<std::uint64_t>(fp.size()));
-  out += fp;
-  put(st.free_surface); put(st.relax_steps); put(st.total_steps); put(st.row_steps); put(st.done);
-  put(st.sum_fx); put(st.sum_fy); put(st.sum_fz); put(st.samples);
-  put(static_cast<std::uint64_t>(st.rows.size()));
-  for (const auto& r : st.rows) put(r);
-  sys.serialize(out);
-  put(checkpoint_checksum(out));
-  write_file_atomic(path, out);
+  CheckpointWriter w(fingerprint(c, sys.particles().size()));
+  w.put(st.free_surface); w.put(st.relax_steps); w.put(st.total_steps); w.put(st.row_steps); w.put(st.done);
+  w.put(st.sum_fx); w.put(st.sum_fy); w.put(st.sum_fz); w.put(st.samples);
+  w.put(static_cast<std::uint64_t>(st.rows.size()));
+  for (const auto& r : st.rows) w.put(r);
+  w.finish(path, sys);
 }
 
 void read_checkpoint(const std::filesystem::path& path, const DemCase& c, System& sys,
                      PenetrateState& st) {
-  const std::string in = read_text_file(path);
-  const std::string where = path.string() + ": ";
-  std::size_t pos = 0;
-  const std::string magic(kCheckpointMagic);
-  if (in.size() < magic.size() + 1 || in.compare(0, magic.size(), magic) != 0 || in[magic.size()] != '\0')
-    throw FileError(where + "not a granpen DEM checkpoint");
-  pos = magic.size() + 1;
-  auto get = [&](auto& v) {
-    if (sizeof(v) > in.size() - pos) throw FileError(where + "checkpoint is truncated");
-    std::memcpy(&v, in.data() + pos, sizeof(v));
-    pos += sizeof(v);
-  };
-  std::uint32_t version = 0;
-  get(version);
-  if (version != kCheckpointVersion)
-    throw FileError(where + "checkpoint version " + std::to_string(version) +
-                    ", this granpen reads version " + std::to_string(kCheckpointVersion));
-  // The checksum covers every byte before it: a truncated or corrupted file is refused here,
-  // before anything of it is used.
-  std::uint64_t stored = 0;
-  if (in.size() - pos < sizeof(stored)) throw FileError(where + "checkpoint is truncated");
-  const std::string_view body(in.data(), in.size() - sizeof(stored));
-  std::memcpy(&stored, in.data() + body.size(), sizeof(stored));
-  if (stored != checkpoint_checksum(body))
-    throw FileError(where + "checkpoint is truncated or corrupted (checksum mismatch)");
-  const std::size_t end = body.size();
-  auto get_in_body = [&](auto& v) {
-    if (sizeof(v) > end - pos) throw FileError(where + "checkpoint is corrupted (record past its end)");
-    std::memcpy(&v, in.data() + pos, sizeof(v));
-    pos += sizeof(v);
-  };
-  std::uint64_t len = 0;
-  get_in_body(len);
-  if (len > end - pos) throw FileError(where + "checkpoint is corrupted (fingerprint past its end)");
-  const std::string fp = in.substr(pos, len);
-  pos += len;
   const std::size_t n_layer = sys.particles().size();
-  if (fp != fingerprint(c, n_layer))
-    throw InputError(where + "checkpoint belongs to another case or layer (" + fp + ")");
-  get_in_body(st.free_surface); get_in_body(st.relax_steps); get_in_body(st.total_steps);
-  get_in_body(st.row_steps); get_in_body(st.done);
-  get_in_body(st.sum_fx); get_in_body(st.sum_fy); get_in_body(st.sum_fz); get_in_body(st.samples);
+  CheckpointReader in(path, fingerprint(c, n_layer), "case or layer");
+  in.get(st.free_surface); in.get(st.relax_steps); in.get(st.total_steps);
+  in.get(st.row_steps); in.get(st.done);
+  in.get(st.sum_fx); in.get(st.sum_fy); in.get(st.sum_fz); in.get(st.samples);
   std::uint64_t nrows = 0;
-  get_in_body(nrows);
-  if (nrows > (end - pos) / sizeof(ForceRow))
-    throw FileError(where + "checkpoint is corrupted (force rows past its end)");
+  in.get(nrows);
+  if (nrows > in.left() / sizeof(ForceRow))
+    throw FileError(in.where() + "checkpoint is corrupted (force rows past its end)");
   st.rows.resize(nrows);
-  for (auto& r : st.rows) get_in_body(r);
+  for (auto& r : st.rows) in.get(r);
   if (!(st.row_steps > 0 && st.relax_steps >= 0 && st.done >= 0 && st.done <= st.total_steps &&
         st.samples >= 0))
-    throw FileError(where + "checkpoint is corrupted (step counters out of range)");
-  try {
-    sys.deserialize(std::string(body), pos);
-  } catch (const FileError& e) {
-    throw FileError(where + e.what());
-  }
-  if (pos != end) throw FileError(where + "checkpoint is corrupted (trailing bytes)");
+    throw FileError(in.where() + "checkpoint is corrupted (step counters out of range)");
+  in.read_system(sys);
   if (sys.particles().size() != n_layer)
-    throw InputError(where + "checkpoint belongs to another case or layer (" +
+    throw InputError(in.where() + "checkpoint belongs to another case or layer (" +
                      std::to_string(sys.particles().size()) + " particles, the layer has " +
                      std::to_string(n_layer) + ")");
 }
@@ -608,12 +809,8 @@ PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl
     st.total_steps = st.relax_steps + static_cast<std::int64_t>(std::ceil((c.cone.gap + stop) / travel_per_step - 1e-9));
     st.row_steps = std::max<std::int64_t>(1, std::llround(c.run.force_interval / travel_per_step));
   }
-  const auto ck_steps = c.run.checkpoint_interval > 0.0
-                            ? std::max<std::int64_t>(1, std::llround(c.run.checkpoint_interval / dt))
-                            : std::numeric_limits<std::int64_t>::max();
-  const auto vtk_steps = c.run.vtk_interval > 0.0
-                             ? std::max<std::int64_t>(1, std::llround(c.run.vtk_interval / dt))
-                             : std::numeric_limits<std::int64_t>::max();
+  const auto ck_steps = steps_between(c.run.checkpoint_interval, dt);
+  const auto vtk_steps = steps_between(c.run.vtk_interval, dt);
   const std::filesystem::path ck = ctl.out_dir / "checkpoint.bin";
   const Vec3 start_tip{0.5 * c.box.width_x, 0.5 * c.box.width_y, st.free_surface + c.cone.gap};
   PenetrateResult res;

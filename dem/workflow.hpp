@@ -22,6 +22,7 @@ struct Progress {
   double steps_per_second = 0.0;
   double eta_seconds = 0.0;
   std::size_t particles = 0;
+  std::string detail;  // what the run is waiting for, e.g. "rms speed 3.1 mm/s, rest below 1 mm/s"
 };
 
 struct RunControl {
@@ -32,8 +33,17 @@ struct RunControl {
 };
 
 /// Checkpoint format version (bump on any layout change).
-// 2: a 64-bit checksum of all preceding bytes ends the file (issue 7).
+// 2: a 64-bit checksum of all preceding bytes ends the file (issue 7). The same envelope
+// (magic, version, fingerprint, workflow records, System state, checksum) serves `pack`,
+// `repose` and `penetrate`; the fingerprint names the command, so one run's checkpoint is
+// refused by another.
 inline constexpr std::uint32_t kCheckpointVersion = 2;
+
+/// Where a run continues from: `resume_dir`/checkpoint.bin (written by the same command on the
+/// same case), or a fresh start.
+struct ResumeOptions {
+  std::optional<std::filesystem::path> resume_dir;
+};
 
 /// SystemConfig from a case (threads from the run control).
 SystemConfig system_config(const DemCase& c, int threads);
@@ -44,6 +54,8 @@ ContactModel material_model(const DemCase& c);
 ContactModel packing_model(const DemCase& c);
 
 struct PackResult {
+  bool interrupted = false;  // stopped on request after writing checkpoint.bin (no layer written)
+  bool resumed = false;
   std::size_t inserted = 0, kept = 0;
   LayerStats stats;
   double simulated_time = 0.0;
@@ -55,14 +67,18 @@ struct PackResult {
 
 /// `granpen dem pack`: random non-overlapping insertion, settling with the packing parameters
 /// until at rest, switch to the material, relax, trim at the layer height, relax. Writes
-/// layer.dump, layer.vtp and summary.json into out_dir.
-PackResult pack(const DemCase& c, const RunControl& ctl);
+/// layer.dump, layer.vtp and summary.json into out_dir; checkpoint.bin every
+/// run.checkpoint_interval and when ctl.stop_requested() (then returns with `interrupted`).
+/// Resumed from a checkpoint, the layer is byte-identical to the uninterrupted run's.
+PackResult pack(const DemCase& c, const RunControl& ctl, const ResumeOptions& opt = {});
 
 /// Random non-overlapping insertion of `count` grains of the case's size mix in the box
 /// below `height` (exposed for tests and the scale benchmark).
 Particles random_insertion(const DemCase& c, std::size_t count, double height, std::uint64_t seed);
 
 struct ReposeResult {
+  bool interrupted = false;        // stopped on request after writing checkpoint.bin
+  bool resumed = false;
   std::size_t poured = 0;          // grains inserted
   std::size_t on_disk = 0;         // grains resting on the disk at the end
   double pile_height = 0.0;        // [m] top of the pile at the axis (highest grain top, rho < d_max)
@@ -80,8 +96,8 @@ struct ReposeResult {
 /// (top repose.pour_height) onto a disk of radius repose.disk_radius; grains that fall off the
 /// rim are removed. When all are poured and the pile is at rest (pack.rest_velocity, within
 /// pack.max_time after the last batch), the angle of repose is atan(H / R_disk). Writes
-/// pile.vtp, profile.csv and summary.json into out_dir.
-ReposeResult repose(const DemCase& c, const RunControl& ctl);
+/// pile.vtp, profile.csv and summary.json into out_dir; checkpoints as `pack`.
+ReposeResult repose(const DemCase& c, const RunControl& ctl, const ResumeOptions& opt = {});
 
 struct ForceRow {
   double depth = 0.0, fz = 0.0, fx = 0.0, fy = 0.0, time = 0.0;

@@ -52,6 +52,26 @@ TEST(Repose, FrictionalPileIsSteeperThanFrictionlessOne) {
   EXPECT_FALSE(rough.profile.empty());
 }
 
+// The paper's SPHERICAL angle of repose is 21 deg (Fig. 3, 200 mm disk). The small pile
+// (300 grains of 1.5 x SPHERICAL, 20 mm disk, raised pouring column 3.5 mm above the pile:
+// cases/dem/repose_small.toml) gives 21.2 deg for its seed 11; seeds 12 and 13 give 24.5 and
+// the value in docs/dem.md (bench/dem_repose_scan.sh): the tolerance +-4.5 deg covers that
+// seed-to-seed scatter of a pile only ~3 grains high. With the fixed 20-40 mm column of the
+// first version the same pile gave 11.4 deg (most grains bounced off the disk).
+TEST(Repose, SmallSphericalPileNearPaperAngle) {
+  DemCase c = load_case(std::string(GRANPEN_SOURCE_DIR) + "/cases/dem/repose_small.toml");
+  ASSERT_TRUE(c.repose.drop_height.has_value());
+  RunControl ctl;
+  ctl.threads = 1;
+  ctl.out_dir = temp_dir("paper");
+  const ReposeResult r = repose(c, ctl);
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  constexpr double kPaperSpherical = 21.0;  // deg, Fig. 3 of Iikawa & Katsuragi (2024)
+  constexpr double kTolerance = 4.5;        // deg, seed-to-seed scatter of the small pile
+  EXPECT_NEAR(r.angle_height * kDeg, kPaperSpherical, kTolerance);
+  EXPECT_GT(r.on_disk, 100U);  // the pile covers the disk (~140 grains at 21 deg)
+}
+
 TEST(Repose, PileFilesOpenInVtk) {
   const char* py = "/usr/bin/python3";
   if (std::system((std::string(py) + " -c 'import vtk' >/dev/null 2>&1").c_str()) != 0)
