@@ -95,6 +95,11 @@ std::filesystem::path layer_for(const dem::DemCase& dc, const std::string& case_
   const auto t0 = std::chrono::steady_clock::now();
   const dem::PackResult r = dem::pack(pack_case, dem_control(ctl, dir, "pack " + key));
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // A stopped pack wrote only its checkpoint: no layer, no stamp (else the next run would
+  // take the layer as done).
+  if (r.interrupted)
+    throw ComputeError("DEM packing of layer " + key + " interrupted on request (checkpoint in " +
+                       dir.string() + "); rerun the study to start it again");
   write_stamp(dir / "stamp.json", stamp, s, dc.source.string());
   ++totals.layers_packed;
   say(ctl, "  layer " + key + ": " + std::to_string(r.kept) + " grains, psi = " +

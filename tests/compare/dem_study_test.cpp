@@ -63,6 +63,29 @@ TEST(DemStudy, SharesTheLayerAndReusesFinishedRuns) {
   std::filesystem::remove_all(dir);
 }
 
+// A stop request during the packing leaves only the pack's checkpoint: the study stops with an
+// error and the next run packs the layer again instead of taking it as done.
+TEST(DemStudy, InterruptedPackingIsNotTakenAsALayer) {
+  const auto dir = std::filesystem::temp_directory_path() / "granpen_compare_dem_stopped_pack";
+  std::filesystem::remove_all(dir);
+  const std::string text = "[study]\nname = \"stop\"\nslipline_n = 20\n"
+                           "[cases.t30]\nmaterial = \"spherical\"\nhalf_angle = \"30 deg\"\n"
+                           "radius = \"5 mm\"\ncohesion = [\"0 Pa\"]\ndem_case = \"" +
+                           kTinyCase.string() + "\"\nstop_depth = \"1 mm\"\n";
+  const Study s = parse_study(text, "stop.toml", dir);
+  HarnessControl ctl;
+  ctl.out_dir = dir;
+  ctl.threads = 1;
+  ctl.stop_requested = [] { return true; };
+  EXPECT_THROW(run_study(s, ctl), ComputeError);
+  ctl.stop_requested = nullptr;
+  const StudyResult r = run_study(s, ctl);
+  EXPECT_EQ(r.layers_packed, 1u);
+  EXPECT_EQ(r.layers_reused, 0u);
+  EXPECT_EQ(r.dem_runs, 1u);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(DemStudy, MaterialMismatchIsAnInputError) {
   const std::string text = "[cases.x]\nmaterial = \"angular\"\nhalf_angle = \"30 deg\"\nradius = \"5 mm\"\n"
                            "cohesion = [\"0 Pa\"]\ndem_case = \"" + kTinyCase.string() + "\"\n";
