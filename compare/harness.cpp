@@ -10,6 +10,7 @@
 #include "compare/reference_io.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/hash.hpp"
 #include "core/units.hpp"
 #include "core/version.hpp"
 #include "dem/case.hpp"
@@ -178,14 +179,7 @@ auto attempt(std::vector<std::string>& notes, const std::string& what, F&& f)
 }  // namespace
 
 std::string stable_hash(std::string_view text) {
-  // FNV-1a, 64 bit: offset basis and prime of the FNV specification.
-  constexpr std::uint64_t kOffset = 14695981039346656037ULL;
-  constexpr std::uint64_t kPrime = 1099511628211ULL;
-  std::uint64_t h = kOffset;
-  for (unsigned char ch : text) {
-    h ^= ch;
-    h *= kPrime;
-  }
+  const std::uint64_t h = fnv1a64(text);
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;

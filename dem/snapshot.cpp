@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/hash.hpp"
 #include "core/schema.hpp"
 #include "dem/case.hpp"
 #include "dem/system.hpp"
@@ -24,17 +25,6 @@ constexpr std::uint64_t kMaxNameBytes = 4096;
 constexpr std::size_t kParticleBytes = sizeof(std::int64_t) + 8 * sizeof(double);
 constexpr std::size_t kContactBytes = 2 * sizeof(std::uint32_t) + 6 * sizeof(double);
 
-// 64-bit FNV-1a (Fowler, Noll & Vo): detects truncation and corruption, not tampering.
-std::uint64_t fnv1a(std::string_view bytes) {
-  constexpr std::uint64_t kFnvOffset = 14695981039346656037ull;
-  constexpr std::uint64_t kFnvPrime = 1099511628211ull;
-  std::uint64_t h = kFnvOffset;
-  for (const char ch : bytes) {
-    h ^= static_cast<unsigned char>(ch);
-    h *= kFnvPrime;
-  }
-  return h;
-}
 
 class Writer {
  public:
@@ -168,7 +158,7 @@ std::string encode_snapshot(const Snapshot& s) {
     w.put_vec(ct.force_on_i);
     w.put_vec(ct.point);
   }
-  w.put(fnv1a(w.str()));
+  w.put(fnv1a64(w.str()));
   return std::move(w.str());
 }
 
@@ -186,7 +176,7 @@ Snapshot decode_snapshot(std::string_view bytes, const std::string& where) {
   if (version != kSnapshotVersion)
     throw FileError(where + ": snapshot version " + std::to_string(version) + " is not the supported " +
                     std::to_string(kSnapshotVersion) + " (written by another granpen?)");
-  if (stored != fnv1a(body))
+  if (stored != fnv1a64(body))
     throw FileError(where + ": snapshot is truncated or corrupted (checksum mismatch)");
   Snapshot s;
   s.time = r.get_finite("time");

@@ -15,6 +15,7 @@
 #include "core/citations.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/hash.hpp"
 #include "core/version.hpp"
 #include "dem/snapshot.hpp"
 
@@ -29,18 +30,8 @@ constexpr double kDropColumn = 2.0;             // raised pouring column: height
 constexpr double kSettledFraction = 0.1;        // resting grain: speed < this x sqrt(g d_max)
 constexpr char kCheckpointMagic[] = "GRANPEN-DEM-CHECKPOINT";
 
-// 64-bit FNV-1a over the checkpoint's bytes (Fowler, Noll & Vo): detects truncation and
-// corruption of the file, not tampering.
-std::uint64_t checkpoint_checksum(std::string_view bytes) {
-  constexpr std::uint64_t kFnvOffset = 14695981039346656037ull;
-  constexpr std::uint64_t kFnvPrime = 1099511628211ull;
-  std::uint64_t h = kFnvOffset;
-  for (const char ch : bytes) {
-    h ^= static_cast<unsigned char>(ch);
-    h *= kFnvPrime;
-  }
-  return h;
-}
+// The checkpoint's checksum: FNV-1a over its bytes (core/hash.hpp).
+std::uint64_t checkpoint_checksum(std::string_view bytes) { return fnv1a64(bytes); }
 
 /// splitmix64: a small, portable, seedable generator (same stream on every platform).
 struct Rng {

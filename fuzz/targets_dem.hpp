@@ -12,6 +12,7 @@
 #include "dem/layer.hpp"
 #include "dem/snapshot.hpp"
 #include "dem/workflow.hpp"
+#include "core/hash.hpp"
 #include "fuzz/targets.hpp"
 
 // fuzz/data: set by fuzz/CMakeLists.txt; the regression tests find it from the source folder.
@@ -62,11 +63,7 @@ inline void checkpoint_one(const std::string& bytes) {
 inline std::string with_fnv1a_trailer(std::string bytes) {
   if (bytes.size() < sizeof(std::uint64_t)) return bytes;
   const std::size_t body = bytes.size() - sizeof(std::uint64_t);
-  std::uint64_t h = 14695981039346656037ull;
-  for (std::size_t k = 0; k < body; ++k) {
-    h ^= static_cast<unsigned char>(bytes[k]);
-    h *= 1099511628211ull;
-  }
+  const std::uint64_t h = fnv1a64(std::string_view(bytes.data(), body));
   std::memcpy(bytes.data() + body, &h, sizeof(h));
   return bytes;
 }
