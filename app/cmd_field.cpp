@@ -163,8 +163,8 @@ int run(FieldOptions o) {
   js["version"] = kVersion;
   std::vector<std::string_view> cites{"sokolovskii1965", "prandtl1920", "reissner1924"};
   if (!strip) cites.push_back("shield1955");
-  // eason1960 (rough circle) is in docs/references.bib but not in core's citation registry.
   if (problem.base == slipline::Base::kRough) cites.push_back("martin2005");
+  if (problem.base == slipline::Base::kRough && !strip) cites.push_back("eason1960");
   if (problem.geometry == slipline::Geometry::kCone) cites.push_back("iikawa2024");
   js["inputs"] = {{"geometry", o.geometry.empty() ? "circle" : o.geometry},
                   {"base", o.base.empty() ? "smooth" : o.base},

@@ -15,6 +15,7 @@ constexpr std::array kCitations{
     Citation{"shield1955", "Shield, Proc. R. Soc. Lond. A 233, 267-287 (1955)"},
     Citation{"coxeasonhopkins1961", "Cox, Eason & Hopkins, Phil. Trans. R. Soc. A 254, 1-45 (1961)"},
     Citation{"sokolovskii1965", "Sokolovskii, Statics of Granular Media, Pergamon (1965)"},
+    Citation{"eason1960", "Eason & Shield, ZAMP 11, 33-43 (1960)"},
     Citation{"martin2005", "Martin, Proc. 11th IACMAG, Turin, vol. 4, 441-450 (2005)"},
     Citation{"bolton1993", "Bolton & Lau, Can. Geotech. J. 30, 1024-1033 (1993)"},
     Citation{"jiang2015", "Jiang, Shen, Wang, Comput. Geotech. 65, 147-163 (2015)"},
