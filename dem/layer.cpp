@@ -59,6 +59,10 @@ Layer read_dump(const std::filesystem::path& path) {
         for (auto& x : v)
           if (!(ss >> x)) fail("expected " + std::to_string(cols.size()) + " numbers");
         if (!(v[cr] > 0.0) || !std::isfinite(v[cx] + v[cy] + v[cz])) fail("bad radius or position");
+        // Ids are whole numbers in [0, 2^53] (exact in a double); anything else, e.g. 8.9e94,
+        // cannot be converted to an integer (found by fuzz/dump_fuzz.cpp).
+        if (!(v[ci] >= 0.0 && v[ci] <= 9007199254740992.0) || v[ci] != std::floor(v[ci]))
+          fail("bad id (a whole number in [0, 2^53] expected)");
         layer.id.push_back(static_cast<std::int64_t>(v[ci]));
         layer.radius.push_back(v[cr]);
         layer.x.push_back(v[cx]);
