@@ -356,8 +356,19 @@ void System::fill_pair_constants() {
 
 template <RollingModel R, bool Twist, bool Bond, bool Record>
 void System::pair_rows(std::size_t t, std::size_t& bad) {
-  // Runs inside the step's parallel region (orphaned work-sharing loop).
+  // Runs inside the step's parallel region. Two passes over batches of whole rows:
+  //  1. for every listed pair: the periodic distance; touching pairs (and, with the bond, pairs
+  //     whose bridge still exists) are compacted into the batch, the rest have their springs
+  //     relaxed. No data-dependent branch per pair.
+  //  2. over the compacted batch, a loop without branches or gathers that the compiler
+  //     vectorises: the square roots and division of the normal, the overlap and the Hertz
+  //     coefficients.
+  //  3. over the batch, in list order, the history-dependent part (tangential spring, rolling,
+  //     twisting, bond) and the force scatter.
+  // Each contact sees the same arithmetic in the same order as a one-pass loop would: the
+  // results do not depend on the batch size.
   const std::size_t n = p_.size();
+  const auto nt = static_cast<std::size_t>(cfg_.threads);
   const double lx = cfg_.width_x, ly = cfg_.width_y, dt = cfg_.timestep;
   // The history layout of ContactModel::from_spec as compile-time constants (checked against the
   // model in force_pass): fixed-length stores and offsets instead of a memset call per pair.
@@ -381,109 +392,178 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
     rec = &rec_pair_[t];
     rec->clear();
   }
+  // Rows split so that every thread gets the same number of listed pairs (the rows are
+  // contiguous and in order: thread order is row order).
+  const std::size_t pairs = start[n];
+  auto row_split = [&](std::size_t part) -> std::size_t {
+    if (part == 0) return 0;
+    if (part >= nt) return n;
+    const std::size_t target = pairs * part / nt;
+    return static_cast<std::size_t>(std::lower_bound(start, start + n, target) - start);
+  };
+  const std::size_t i_begin = row_split(t), i_end = row_split(t + 1);
+  PairBatch& b = batch_[t];
+  double* __restrict f = thread_buf_[t].data();  // zeroed by the previous wall pass
   // The index range [lo, hi) this thread's buffer receives (its rows and their j > i): the wall
   // pass sums and clears only those entries of each buffer (the rest stays zero).
   std::size_t lo = n, hi = 0;
-  {
-    double* __restrict f = thread_buf_[t].data();  // zeroed by the previous wall pass
-#pragma omp for schedule(static) nowait
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec3 xi{px[i], py[i], pz[i]};
-      const Vec3 vi{vx[i], vy[i], vz[i]};
-      const Vec3 wi{wx[i], wy[i], wz[i]};
-      const double ri = rad[i];
-      Vec3 fi, ti;
-      lo = std::min(lo, i);
-      // rows are sorted (rebuild sorts them, remove_if keeps the order, deserialize checks it):
-      // the last j of the row is its largest
-      const std::size_t top = start[i + 1] > start[i] ? nj[start[i + 1] - 1] : i;
+  if (i_begin < i_end) lo = i_begin;
+  std::size_t i = i_begin;
+  while (i < i_end) {
+    // ---- pass 1: distances of whole rows until the batch holds kBatch candidates ----------
+    std::size_t cnt = 0, zc = 0;  // compacted candidates, pairs out of contact
+    const std::size_t row0 = i;
+    while (i < i_end && cnt < PairBatch::kBatch) {
+      const std::size_t len = start[i + 1] - start[i];
+      if (std::max(cnt, zc) + len > b.capacity) b.reserve(std::max(cnt, zc) + len + PairBatch::kBatch);
+      const double xi = px[i], yi = py[i], zi = pz[i], ri = rad[i];
+      std::uint32_t* __restrict bk = b.k.data();
+      std::uint32_t* __restrict bi = b.row.data();
+      std::uint32_t* __restrict zk = b.zero_k.data();
+      double* __restrict bx = b.dx.data(); double* __restrict by = b.dy.data();
+      double* __restrict bz = b.dz.data(); double* __restrict bs = b.rsum.data();
       for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
         const std::uint32_t j = nj[k];
-        double* h = hist + k * stride;
-        const Vec3 d{wrap_delta(xi.x - px[j], lx), wrap_delta(xi.y - py[j], ly), xi.z - pz[j]};
-        const double rsq = dot(d, d);
-        const double rj = rad[j];
-        const double rsum = ri + rj;
-        if (rsq >= rsum * rsum) {
-          // Out of contact: springs relax; only a bridge may still pull (Eq. 6). (Testing
-          // before storing costs more instructions than the stores: measured with callgrind.)
-          for (int s = 0; s < Layout::kWallStride; ++s) h[s] = 0.0;
-          if constexpr (Bond) {
-            if (h[Layout::kOffBond] != 0.0) {
-              const double r = std::sqrt(rsq);
-              const Vec3 nrm = d * (1.0 / r);
-              const double vn = dot(vi - Vec3{vx[j], vy[j], vz[j]}, nrm);
-              const double fb = bond_force(m.bond, rsum, r - rsum, vn, h[Layout::kOffBond]);
-              if (fb > 0.0) {
-                const Vec3 fc = nrm * (-fb);
-                if constexpr (Record)
-                  rec->push_back({static_cast<std::uint32_t>(i), j, fc, xi - nrm * (0.5 * (r + ri - rj))});
-                fi += fc;
-                f[kForceComponents * j + 0] -= fc.x;
-                f[kForceComponents * j + 1] -= fc.y;
-                f[kForceComponents * j + 2] -= fc.z;
-              }
-            }
+        const double dx = wrap_delta(xi - px[j], lx), dy = wrap_delta(yi - py[j], ly), dz = zi - pz[j];
+        const double rsum = ri + rad[j];
+        const bool touching = dx * dx + dy * dy + dz * dz < rsum * rsum;
+        bool keep = touching;
+        if constexpr (Bond) {
+          keep = touching || hist[k * stride + Layout::kOffBond] != 0.0;
+          b.touch[cnt] = touching ? 1 : 0;
+        }
+        bk[cnt] = k; bi[cnt] = static_cast<std::uint32_t>(i);
+        bx[cnt] = dx; by[cnt] = dy; bz[cnt] = dz; bs[cnt] = rsum;
+        cnt += keep ? 1 : 0;
+        zk[zc] = k;  // out of contact: its springs relax (below)
+        zc += touching ? 0 : 1;
+      }
+      if (len > 0) hi = std::max(hi, static_cast<std::size_t>(nj[start[i + 1] - 1]) + 1);
+      hi = std::max(hi, i + 1);
+      ++i;
+    }
+    // Out of contact: springs relax; only a bridge may still pull (Eq. 6, pass 3).
+    for (std::size_t z = 0; z < zc; ++z) {
+      double* h = hist + static_cast<std::size_t>(b.zero_k[z]) * stride;
+      for (int s = 0; s < Layout::kWallStride; ++s) h[s] = 0.0;
+    }
+    // ---- pass 2: normal, overlap and Hertz coefficients (vectorised) ------------------------
+    {
+      const std::uint32_t* __restrict bk = b.k.data();
+      const double* __restrict bx = b.dx.data(); const double* __restrict by = b.dy.data();
+      const double* __restrict bz = b.dz.data(); const double* __restrict bs = b.rsum.data();
+      double* __restrict nx = b.nx.data(); double* __restrict ny = b.ny.data();
+      double* __restrict nz = b.nz.data(); double* __restrict bd = b.delta.data();
+      double* __restrict kn = b.kn.data(); double* __restrict kt = b.kt.data();
+      double* __restrict gn = b.gn.data(); double* __restrict gt = b.gt.data();
+      double* __restrict bre = b.r_eff.data(); double* __restrict bme = b.m_eff.data();
+      double* __restrict dist = b.dist.data();
+      for (std::size_t c = 0; c < cnt; ++c) {  // gathers of the pair constants (sequential k)
+        bre[c] = pc[bk[c]].r_eff;
+        bme[c] = pc[bk[c]].m_eff;
+      }
+#pragma omp simd
+      for (std::size_t c = 0; c < cnt; ++c) {
+        const double rsq = bx[c] * bx[c] + by[c] * by[c] + bz[c] * bz[c];
+        const double r = std::sqrt(rsq);
+        const double inv = 1.0 / r;
+        nx[c] = bx[c] * inv; ny[c] = by[c] * inv; nz[c] = bz[c] * inv;
+        dist[c] = r;
+        const double delta = bs[c] - r;
+        bd[c] = delta;
+        // a pair held only by its bridge (delta < 0) gets NaN coefficients that are not read
+        const HertzCoefficients hc = hertz_coefficients(m.elastic, m.xi, bre[c], bme[c], delta);
+        kn[c] = hc.kn; kt[c] = hc.kt; gn[c] = hc.gn; gt[c] = hc.gt;
+      }
+    }
+    // ---- pass 3: history, torques, scatter, in list order ----------------------------------
+    std::size_t row = row0;
+    Vec3 fi, ti;
+    auto flush = [&](std::size_t r) {
+      double* fo = f + kForceComponents * r;
+      fo[0] += fi.x; fo[1] += fi.y; fo[2] += fi.z;
+      fo[3] += ti.x; fo[4] += ti.y; fo[5] += ti.z;
+      fi = Vec3{}; ti = Vec3{};
+    };
+    for (std::size_t c = 0; c < cnt; ++c) {
+      const std::size_t ii = b.row[c];
+      while (row < ii) flush(row++);
+      const std::uint32_t k = b.k[c];
+      const std::uint32_t j = nj[k];
+      double* h = hist + k * stride;
+      const Vec3 nrm{b.nx[c], b.ny[c], b.nz[c]};
+      const double delta = b.delta[c];
+      const double ri = rad[ii], rj = rad[j];
+      const Vec3 vi{vx[ii], vy[ii], vz[ii]};
+      const Vec3 vj{vx[j], vy[j], vz[j]};
+      if constexpr (Bond) {
+        if (b.touch[c] == 0) {  // separated, the bridge still exists (Eq. 6)
+          const double rsum = ri + rj, r = b.dist[c];
+          const double vn = dot(vi - vj, nrm);
+          const double fb = bond_force(m.bond, rsum, r - rsum, vn, h[Layout::kOffBond]);
+          if (fb > 0.0) {
+            const Vec3 fc = nrm * (-fb);
+            if constexpr (Record)
+              rec->push_back({static_cast<std::uint32_t>(ii), j, fc,
+                              Vec3{px[ii], py[ii], pz[ii]} - nrm * (0.5 * (r + ri - rj))});
+            fi += fc;
+            f[kForceComponents * j + 0] -= fc.x;
+            f[kForceComponents * j + 1] -= fc.y;
+            f[kForceComponents * j + 2] -= fc.z;
           }
           continue;
         }
-        const double r = std::sqrt(rsq);
-        const Vec3 nrm = d * (1.0 / r);
-        const double delta = rsum - r;
-        if (delta > max_ov * std::min(ri, rj)) bad = std::min(bad, static_cast<std::size_t>(i));
-        const PairConstants& pk = pc[k];
-        const double r_eff = pk.r_eff;
-        const double m_eff = pk.m_eff;
-        const HertzCoefficients c = hertz_coefficients(m.elastic, m.xi, r_eff, m_eff, delta);
-        const Vec3 vj{vx[j], vy[j], vz[j]};
-        const Vec3 wj{wx[j], wy[j], wz[j]};
-        const Vec3 vr = vi - vj;
-        const double vn = dot(vr, nrm);
-        const double cri = ri - 0.5 * delta, crj = rj - 0.5 * delta;
-        const Vec3 vt = vr - nrm * vn - cross(wi * cri + wj * crj, nrm);
-        const double fn = hertz_normal_force(c, delta, vn);
-        Vec3 s{h[0], h[1], h[2]};
-        bool sliding = false;
-        const Vec3 ft = tangential_force(s, vt, nrm, c.kt, c.gt, m.mu_pp, fn, dt, sliding);
-        h[0] = s.x; h[1] = s.y; h[2] = s.z;
-        Vec3 force = nrm * fn + ft;
-        const Vec3 nxft = cross(nrm, ft);
-        Vec3 tq_i = nxft * (-cri);
-        Vec3 tq_j = nxft * (-crj);
-        if constexpr (R != RollingModel::kNone || Twist) {
-          const Vec3 wrel = wi - wj;
-          const double ws = dot(wrel, nrm);
-          if constexpr (R != RollingModel::kNone) {
-            const Vec3 wr = wrel - nrm * ws;
-            const Vec3 mr = rolling_torque<R>(h + Layout::kOffRolling, wr, nrm, m, r_eff, c.kn,
-                                              c.gn, pk.i_eff, fn, dt);
-            tq_i += mr;
-            tq_j -= mr;
-          }
-          if constexpr (Twist) {
-            bool lim = false;
-            const double ms = jiang_twisting_torque(h[Layout::kOffTwisting], ws, m.chi, r_eff, c.kt, c.gt,
-                                                    m.mu_pp, fn, dt, lim);
-            tq_i += nrm * ms;
-            tq_j -= nrm * ms;
-          }
-        }
-        if constexpr (Bond) {
-          const double fb = bond_force(m.bond, rsum, -delta, vn, h[Layout::kOffBond]);
-          force -= nrm * fb;
-        }
-        if constexpr (Record) rec->push_back({static_cast<std::uint32_t>(i), j, force, xi - nrm * cri});
-        fi += force;
-        ti += tq_i;
-        double* fj = f + kForceComponents * j;
-        fj[0] -= force.x; fj[1] -= force.y; fj[2] -= force.z;
-        fj[3] += tq_j.x; fj[4] += tq_j.y; fj[5] += tq_j.z;
       }
-      double* fo = f + kForceComponents * i;
-      fo[0] += fi.x; fo[1] += fi.y; fo[2] += fi.z;
-      fo[3] += ti.x; fo[4] += ti.y; fo[5] += ti.z;
-      hi = std::max(hi, top + 1);
+      if (delta > max_ov * std::min(ri, rj)) bad = std::min(bad, ii);
+      const PairConstants& pk = pc[k];
+      const double r_eff = pk.r_eff;
+      const HertzCoefficients hc{b.kn[c], b.kt[c], b.gn[c], b.gt[c]};
+      const Vec3 wi{wx[ii], wy[ii], wz[ii]};
+      const Vec3 wj{wx[j], wy[j], wz[j]};
+      const Vec3 vr = vi - vj;
+      const double vn = dot(vr, nrm);
+      const double cri = ri - 0.5 * delta, crj = rj - 0.5 * delta;
+      const Vec3 vt = vr - nrm * vn - cross(wi * cri + wj * crj, nrm);
+      const double fn = hertz_normal_force(hc, delta, vn);
+      Vec3 s{h[0], h[1], h[2]};
+      bool sliding = false;
+      const Vec3 ft = tangential_force(s, vt, nrm, hc.kt, hc.gt, m.mu_pp, fn, dt, sliding);
+      h[0] = s.x; h[1] = s.y; h[2] = s.z;
+      Vec3 force = nrm * fn + ft;
+      const Vec3 nxft = cross(nrm, ft);
+      Vec3 tq_i = nxft * (-cri);
+      Vec3 tq_j = nxft * (-crj);
+      if constexpr (R != RollingModel::kNone || Twist) {
+        const Vec3 wrel = wi - wj;
+        const double ws = dot(wrel, nrm);
+        if constexpr (R != RollingModel::kNone) {
+          const Vec3 wr = wrel - nrm * ws;
+          const Vec3 mr = rolling_torque<R>(h + Layout::kOffRolling, wr, nrm, m, r_eff, hc.kn,
+                                            hc.gn, pk.i_eff, fn, dt);
+          tq_i += mr;
+          tq_j -= mr;
+        }
+        if constexpr (Twist) {
+          bool lim = false;
+          const double ms = jiang_twisting_torque(h[Layout::kOffTwisting], ws, m.chi, r_eff, hc.kt,
+                                                  hc.gt, m.mu_pp, fn, dt, lim);
+          tq_i += nrm * ms;
+          tq_j -= nrm * ms;
+        }
+      }
+      if constexpr (Bond) {
+        const double fb = bond_force(m.bond, ri + rj, -delta, vn, h[Layout::kOffBond]);
+        force -= nrm * fb;
+      }
+      if constexpr (Record)
+        rec->push_back({static_cast<std::uint32_t>(ii), j, force, Vec3{px[ii], py[ii], pz[ii]} - nrm * cri});
+      fi += force;
+      ti += tq_i;
+      double* fj = f + kForceComponents * j;
+      fj[0] -= force.x; fj[1] -= force.y; fj[2] -= force.z;
+      fj[3] += tq_j.x; fj[4] += tq_j.y; fj[5] += tq_j.z;
     }
+    while (row < i) flush(row++);
   }
   slots_[t].buf_lo = lo;
   slots_[t].buf_hi = hi;
@@ -656,6 +736,9 @@ void System::force_pass() {
   for (auto& b : thread_buf_)
     if (b.size() != n * kForceComponents) b.assign(n * kForceComponents, 0.0);
   if (slots_.size() != nt) slots_.resize(nt);
+  if (batch_.size() != nt) batch_.resize(nt);
+  for (auto& b : batch_)
+    if (b.capacity < 2 * PairBatch::kBatch) b.reserve(2 * PairBatch::kBatch);
   if constexpr (Record) {
     rec_pair_.resize(nt);
     rec_wall_.resize(nt);
@@ -789,6 +872,7 @@ std::size_t System::memory_bytes() const {
   b += (nbr_start_.capacity() + nbr_j_.capacity()) * sizeof(std::uint32_t);
   b += pair_c_.capacity() * sizeof(PairConstants);
   for (const auto& t : thread_buf_) b += t.capacity() * sizeof(double);
+  for (const auto& t : batch_) b += t.bytes();
   return b;
 }
 

@@ -158,6 +158,25 @@ class System {
     double i_eff;  // epsd3 rolling inertia: 1 / (1/(I_i + m_i r_i^2) + 1/(I_j + m_j r_j^2))
   };
   std::vector<PairConstants> pair_c_;
+  // Per-thread scratch of the pair kernel (pair_rows): a batch of compacted candidate pairs in
+  // structure-of-arrays form, for the vectorised pass. Derived data, not serialized.
+  struct PairBatch {
+    static constexpr std::size_t kBatch = 128;  // candidates gathered before the passes run
+    std::size_t capacity = 0;
+    std::vector<std::uint32_t> k, row, zero_k;  // list slot, row (particle i), pairs out of contact
+    std::vector<double> dx, dy, dz, rsum, r_eff, m_eff;            // inputs
+    std::vector<double> nx, ny, nz, dist, delta, kn, kt, gn, gt;   // normal, distance, Hertz
+    std::vector<std::uint8_t> touch;                               // in contact (else bridge only)
+    void reserve(std::size_t cap) {
+      capacity = cap;
+      for (auto* v : {&k, &row, &zero_k}) v->resize(cap);
+      for (auto* v : {&dx, &dy, &dz, &rsum, &r_eff, &m_eff, &nx, &ny, &nz, &dist, &delta, &kn, &kt, &gn, &gt})
+        v->resize(cap);
+      touch.resize(cap);
+    }
+    [[nodiscard]] std::size_t bytes() const { return capacity * (3 * 4 + 15 * 8 + 1); }
+  };
+  std::vector<PairBatch> batch_;
   // Wall histories: one record per particle for the floor and for the cone.
   std::vector<double> floor_hist_, cone_hist_;
   // Every thread's pair pass writes thread_buf_[t] (zeroed again by the wall pass that sums it;
