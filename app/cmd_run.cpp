@@ -117,11 +117,22 @@ void slipline_step(const ModelJob& job, const std::filesystem::path& out, const 
   p.unit_weight = job.layer.density * job.layer.packing_fraction * job.layer.gravity;
   p.radius = job.cone.radius;
   p.n = kFieldRefinement;
+  // A dry case (C' = 0, no surcharge) puts no stress on the free surface, which the net needs
+  // (slipline::validate refuses it); as `granpen field` does, the pure self-weight net at the
+  // smallest lambda of self_weight_n_gamma (a surcharge of lambda gamma 2R) stands for it.
+  if (p.cohesion <= 0.0 && p.surcharge <= 0.0) {
+    const slipline::SelfWeight sw = slipline::self_weight_n_gamma(p);
+    p.surcharge = sw.lambda[2] * p.unit_weight * 2.0 * p.radius;
+    p.grading = std::max(p.grading, 2.0);
+  }
   slipline::validate(p);
   const slipline::Solution sol = slipline::solve(p);
   const auto vtu = out / (prefix + "slipline_field.vtu");
   write_file_atomic(vtu, mesh::to_vtu(slipline::triangulate(sol).mesh(), slipline::node_fields(sol)));
-  std::cout << "  cone at full burial (R_p = R), C' = " << p.cohesion << " Pa: force " << sol.force
+  std::cout << "  cone at full burial (R_p = R), C' = " << p.cohesion << " Pa"
+            << (p.surcharge > 0.0 ? " (self-weight net, surcharge q = " + format_number(p.surcharge) + " Pa)"
+                                  : std::string())
+            << ": force " << sol.force
             << " N, plastic zone to r = " << (sol.extent + p.radius) * 1e3 << " mm on the surface"
             << (sol.fold.folded ? " (net folded: " + sol.fold.describe() + ")" : std::string()) << "\n"
             << "  field: " << vtu.string() << "\n";
@@ -160,6 +171,14 @@ int run(const RunOptions& o) {
   // A user study is read (and refused if bad) before anything is written.
   std::optional<compare::Study> user_study;
   if (!o.study.empty()) user_study = compare::load_study(o.study);
+  // Its reference files too: a missing one would stop the run at step 3, after the files of
+  // steps 1-2 were written.
+  if (user_study)
+    for (const auto& c : user_study->cases)
+      for (const auto& f : c.references)
+        if (!std::filesystem::is_regular_file(f))
+          throw FileError("cannot open '" + f.string() + "' (reference of case " + c.name + " in " +
+                          o.study + ")");
   std::error_code ec;
   std::filesystem::create_directories(out / "inputs", ec);
   if (ec) throw FileError("cannot create output folder '" + o.out_dir + "': " + ec.message());

@@ -122,6 +122,37 @@ TEST(RunStudyCli, SeveralCasesPrefixTheirModelFiles) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out/report"));
 }
 
+// A dry study (C' = 0 only): no stress on the free surface, which slipline::validate refuses;
+// step 2 used to stop the run there with that error, after step 1's files were written. Now
+// the pure self-weight net (small surcharge, as `granpen field` draws it) is the field.
+TEST(RunStudyCli, DryStudyGetsTheSelfWeightField) {
+  const auto dir = scratch_dir("run_dry_study");
+  write_references(dir);
+  std::ofstream(dir / "study.toml") << "[study]\nname = \"dry\"\nslipline_n = 20\n[cases.s30]\n"
+                                       "material = \"spherical\"\nhalf_angle = \"30 deg\"\n"
+                                       "radius = \"12 mm\"\ncohesion = [\"0 Pa\"]\nreference = [\"dry.csv\"]\n";
+  const auto r = run_granpen("run study.toml --out-dir out", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("C' = 0 Pa (self-weight net, surcharge q = "));
+  EXPECT_THAT(r.output, HasSubstr("D_TS = 2"));
+  EXPECT_THAT(read_text_file(dir / "out/slipline_field.vtu"), HasSubstr("<VTKFile"));
+}
+
+// A reference file that does not exist is refused before anything is written (it used to stop
+// the run at step 3, leaving the files of steps 1-2).
+TEST(RunStudyCli, MissingReferenceIsRefusedBeforeAnythingIsWritten) {
+  const auto dir = scratch_dir("run_missing_ref");
+  write_references(dir);
+  std::string study = kStudy;
+  study.replace(study.find("wet.csv"), 7, "gone.csv");
+  std::ofstream(dir / "study.toml") << study;
+  const auto r = run_granpen("run study.toml --out-dir out", dir);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("gone.csv' (reference of case s30 in study.toml)"));
+  EXPECT_EQ(r.output.find('\n'), r.output.size() - 1) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
+
 TEST(RunStudyCli, BadStudyIsOneLineAndWritesNothing) {
   const auto dir = scratch_dir("run_bad_study");
   std::ofstream(dir / "study.toml") << "[cases.a]\nmaterial = \"angular\"\nhalf_angle = \"30 deg\"\n"
