@@ -2,7 +2,9 @@
 # Writes the seed checkpoint of the checkpoint fuzz target (fuzz/corpus/checkpoint/run.ckpt) and
 # the seed snapshot of the snapshot target (fuzz/corpus/snapshot/case20_0.5mm.bin): a short
 # penetration of fuzz/data/case20.toml into fuzz/data/layer20.dump by GRANPEN (the granpen
-# executable), with a snapshot at 0.5 mm. Re-run after a checkpoint or snapshot format change
+# executable), with a snapshot at 0.5 mm; and the seeds of the resume target
+# (fuzz/corpus/resume/pack.ckpt, repose.ckpt): the last checkpoints of `dem pack` on
+# fuzz/data/pack_tiny.toml and `dem repose` on fuzz/data/repose_tiny.toml. Re-run after a checkpoint or snapshot format change
 # (dem/workflow.hpp kCheckpointVersion, dem/snapshot.hpp kSnapshotVersion).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -15,4 +17,9 @@ mkdir -p "$here/corpus/checkpoint"
 cp "$tmp/checkpoint.bin" "$here/corpus/checkpoint/run.ckpt"
 mkdir -p "$here/corpus/snapshot"
 cp "$tmp/snapshot_0.500mm.bin" "$here/corpus/snapshot/case20_0.5mm.bin"
-ls -l "$here/corpus/checkpoint/run.ckpt" "$here/corpus/snapshot/case20_0.5mm.bin"
+mkdir -p "$tmp/pack" "$tmp/repose" "$here/corpus/resume"
+"$granpen" dem pack "$here/data/pack_tiny.toml" -o "$tmp/pack" --quiet --threads 1
+"$granpen" dem repose "$here/data/repose_tiny.toml" -o "$tmp/repose" --quiet --threads 1
+cp "$tmp/pack/checkpoint.bin" "$here/corpus/resume/pack.ckpt"
+cp "$tmp/repose/checkpoint.bin" "$here/corpus/resume/repose.ckpt"
+ls -l "$here/corpus/checkpoint/run.ckpt" "$here/corpus/snapshot/case20_0.5mm.bin" "$here"/corpus/resume/*.ckpt

@@ -12,7 +12,7 @@ build=${1:-build-fuzz}
 runs=${2:-1000000}
 shift 2 2>/dev/null || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(toml_reader material csv dem_case dump checkpoint snapshot study force_csv)
+[ ${#targets[@]} -gt 0 ] || targets=(toml_reader material csv dem_case dump checkpoint snapshot resume study force_csv)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 for t in "${targets[@]}"; do
@@ -22,7 +22,7 @@ for t in "${targets[@]}"; do
   mkdir -p "$work/$t" "$here/crashes/$t"
   start=$(date +%s)
   max_len=4096
-  case $t in checkpoint|snapshot) max_len=16384 ;; esac
+  case $t in checkpoint|snapshot) max_len=16384 ;; resume) max_len=32768 ;; esac
   limit=()
   [ -n "${FUZZ_MAX_TIME:-}" ] && limit=(-max_total_time="$FUZZ_MAX_TIME")
   "$exe" -runs="$runs" "${limit[@]}" -max_len=$max_len -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \

@@ -1,7 +1,7 @@
 #pragma once
 // Fuzz targets of the DEM input files: case files (dem/case.hpp), LIGGGHTS/LAMMPS dumps
-// (dem/layer.hpp), penetration checkpoints (dem/workflow.hpp) and DEM snapshots
-// (dem/snapshot.hpp). See fuzz/targets.hpp.
+// (dem/layer.hpp), penetration checkpoints and pack/repose checkpoints (dem/workflow.hpp) and
+// DEM snapshots (dem/snapshot.hpp). See fuzz/targets.hpp.
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -83,6 +83,32 @@ inline void snapshot_one(const std::string& bytes) {
         (void)(s.x.at(c.i) - s.x.at(c.j));
   });
   expect_granpen_errors_only([&] { (void)dem::parse_snapshot_depths(bytes, 1.0); });
+}
+
+/// A `dem pack` or `dem repose` checkpoint (`--resume DIR`, dem/workflow.cpp) of
+/// fuzz/data/pack_tiny.toml or fuzz/data/repose_tiny.toml, with the FNV-1a trailer recomputed
+/// so that mutations get past the checksum to the workflow records (pack: phase, step; repose:
+/// generator, pour counters, column height) and the System state behind them. The envelope as
+/// read from an unsealed file (magic, version, checksum) is the `checkpoint` target's. Both
+/// commands resume from the bytes (each refuses the other's fingerprint), run one step and stop
+/// on request, which writes their checkpoint: the path of `granpen dem pack|repose --resume`
+/// followed by SIGINT.
+inline void resume_one(const std::string& bytes) {
+  static const std::filesystem::path data = std::filesystem::path(GRANPEN_FUZZ_DATA_DIR);
+  static const dem::DemCase pack_case = dem::load_case(data / "pack_tiny.toml");
+  static const dem::DemCase repose_case = dem::load_case(data / "repose_tiny.toml");
+  static const std::filesystem::path in = scratch_file("resume_in"), out = scratch_file("resume_out");
+  std::filesystem::create_directories(in);
+  std::filesystem::create_directories(out);
+  write_bytes(in / "checkpoint.bin", with_fnv1a_trailer(bytes));
+  dem::RunControl ctl;
+  ctl.threads = 1;
+  ctl.out_dir = out;
+  ctl.stop_requested = [] { return true; };
+  dem::ResumeOptions opt;
+  opt.resume_dir = in;
+  expect_granpen_errors_only([&] { (void)dem::pack(pack_case, ctl, opt); });
+  expect_granpen_errors_only([&] { (void)dem::repose(repose_case, ctl, opt); });
 }
 
 }  // namespace granpen::fuzz

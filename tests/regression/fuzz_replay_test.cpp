@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "fuzz/targets.hpp"
 #include "fuzz/targets_compare.hpp"
 #include "fuzz/targets_dem.hpp"
@@ -29,7 +31,7 @@ const std::map<std::string, std::function<void(const std::string&)>>& targets() 
       {"csv", fuzz::csv_one},                 {"dem_case", fuzz::dem_case_one},
       {"dump", fuzz::dump_one},               {"study", fuzz::study_one},
       {"force_csv", fuzz::force_csv_one},     {"checkpoint", fuzz::checkpoint_one},
-      {"snapshot", fuzz::snapshot_one},
+      {"snapshot", fuzz::snapshot_one},       {"resume", fuzz::resume_one},
   };
   return t;
 }
@@ -66,7 +68,34 @@ TEST_P(FuzzReplay, CorpusAndKeptCrashesAreAnsweredCleanly) {
 
 INSTANTIATE_TEST_SUITE_P(Targets, FuzzReplay,
                          ::testing::Values("toml_reader", "material", "csv", "dem_case", "dump",
-                                           "study", "force_csv", "checkpoint", "snapshot"));
+                                           "study", "force_csv", "checkpoint", "snapshot",
+                                           "resume"));
+
+// The resume target's seeds must be checkpoints its cases accept (else every mutation would
+// stop at the fingerprint): each resumes its own command, which then stops after one step.
+TEST(FuzzReplay, ResumeSeedsAreAcceptedByTheirCommand) {
+  const fs::path data = fs::path(GRANPEN_SOURCE_DIR) / "fuzz" / "data";
+  const fs::path corpus = fs::path(GRANPEN_SOURCE_DIR) / "fuzz" / "corpus" / "resume";
+  const fs::path dir = fs::temp_directory_path() / ("granpen_resume_seed_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(corpus / "pack.ckpt", dir / "checkpoint.bin");
+  dem::RunControl ctl;
+  ctl.out_dir = dir;
+  ctl.stop_requested = [] { return true; };
+  dem::ResumeOptions opt;
+  opt.resume_dir = dir;
+  const dem::PackResult p = dem::pack(dem::load_case(data / "pack_tiny.toml"), ctl, opt);
+  EXPECT_TRUE(p.resumed);
+  EXPECT_TRUE(p.interrupted);
+  EXPECT_EQ(p.kept, 37u);  // the seed is from the end of the packing: 45 inserted, 37 kept
+  fs::copy_file(corpus / "repose.ckpt", dir / "checkpoint.bin", fs::copy_options::overwrite_existing);
+  const dem::ReposeResult r = dem::repose(dem::load_case(data / "repose_tiny.toml"), ctl, opt);
+  EXPECT_TRUE(r.resumed);
+  EXPECT_TRUE(r.interrupted);
+  EXPECT_EQ(r.poured, 12u);
+  fs::remove_all(dir);
+}
 
 }  // namespace
 }  // namespace granpen::test
