@@ -22,6 +22,7 @@
 #include <gtest/gtest.h>
 
 #include "cli/cli_run.hpp"
+#include "core/atomic_file.hpp"
 
 namespace granpen::test {
 namespace {
@@ -170,12 +171,43 @@ const fs::path& fixtures() {
         {"field_geometry", "geometry", "\"sphere\""},
     };
     for (const auto& [file, key, value] : field) put(file + ".toml", render(kField, "field", key, value));
+    // `granpen run STUDY`: a radius in parsecs (the study parsers' rows above cover the rest).
+    put("study_parsecs286.toml", render(kStudy, "cases.s30", "radius", "\"28.6 parsecs\""));
+    // Checkpoints of `dem pack` / `dem repose` (--resume DIR reads DIR/checkpoint.bin) and a
+    // snapshot (`granpen fields`): the resume and snapshot fuzz targets' seeds, real files of
+    // fuzz/data/pack_tiny.toml and repose_tiny.toml, each spoilt one way.
+    const fs::path corpus = fs::path(GRANPEN_SOURCE_DIR) / "fuzz" / "corpus";
+    auto spoilt = [&put, &d](const std::string& folder, const std::string& name, std::string bytes) {
+      fs::create_directories(d / folder);
+      put(folder + "/" + name, bytes);
+    };
+    for (const auto& [cmd, seed] : {std::pair<std::string, std::string>{"pack", "resume/pack.ckpt"},
+                                    {"repose", "resume/repose.ckpt"}}) {
+      const std::string good = read_text_file(corpus / seed);
+      fs::create_directories(d / (cmd + "_none"));  // a folder without checkpoint.bin
+      spoilt(cmd + "_ok", "checkpoint.bin", good);
+      spoilt(cmd + "_trunc", "checkpoint.bin", good.substr(0, good.size() / 2));
+      spoilt(cmd + "_head", "checkpoint.bin", good.substr(0, 26));  // magic + 3 bytes of the version
+      std::string flipped = good;
+      flipped[good.size() / 2] = static_cast<char>(flipped[good.size() / 2] ^ 0x08);
+      spoilt(cmd + "_flip", "checkpoint.bin", flipped);
+      std::string v1 = good;
+      v1[sizeof("GRANPEN-DEM-CHECKPOINT")] = 1;  // the first byte of the u32 version after the magic
+      spoilt(cmd + "_v1", "checkpoint.bin", v1);
+    }
+    const std::string snap = read_text_file(corpus / "snapshot" / "case20_0.5mm.bin");
+    put("snap_trunc.bin", snap.substr(0, snap.size() / 2));
+    std::string snap_flipped = snap;
+    snap_flipped[snap.size() / 2] = static_cast<char>(snap_flipped[snap.size() / 2] ^ 0x08);
+    put("snap_flip.bin", snap_flipped);
     return d;
   }();
   return dir;
 }
 
 const char* kM = "--material spherical --half-angle 30deg --radius 28.6mm";
+#define PACK_CASE GRANPEN_SOURCE_DIR "/fuzz/data/pack_tiny.toml"
+#define REPOSE_CASE GRANPEN_SOURCE_DIR "/fuzz/data/repose_tiny.toml"
 
 const Case kCases[] = {
     // granpen model: every parameter's range, units, non-finite and huge values, counts.
@@ -289,6 +321,38 @@ const Case kCases[] = {
     {"fields_cohesion_nan", "fields FIX/garbage.bin -o out --cohesion nan", "cohesion c"},
     {"fields_n_negative", "fields FIX/garbage.bin -o out --n -3", "slip-line refinement n = -3"},
     {"fields_grid_n_zero", "fields FIX/garbage.bin -o out --grid-n 0", "grid points across r = 0"},
+    // granpen dem pack / repose --resume DIR: a missing, truncated, corrupted, other-version,
+    // other-case and other-command checkpoint (fuzz/data/pack_tiny.toml, repose_tiny.toml are
+    // the cases of the good ones). Refused before anything is written.
+    {"pack_resume_missing", "dem pack " PACK_CASE " --resume FIX/pack_none -o out --quiet", "pack_none/checkpoint.bin"},
+    {"pack_resume_truncated", "dem pack " PACK_CASE " --resume FIX/pack_trunc -o out --quiet", "pack_trunc/checkpoint.bin: checkpoint is truncated"},
+    {"pack_resume_truncated_header", "dem pack " PACK_CASE " --resume FIX/pack_head -o out --quiet", "pack_head/checkpoint.bin: checkpoint is truncated"},
+    {"pack_resume_corrupted", "dem pack " PACK_CASE " --resume FIX/pack_flip -o out --quiet", "pack_flip/checkpoint.bin: checkpoint is truncated or corrupted (checksum mismatch)"},
+    {"pack_resume_old_version", "dem pack " PACK_CASE " --resume FIX/pack_v1 -o out --quiet", "pack_v1/checkpoint.bin: checkpoint version 1, this granpen reads version 2"},
+    {"pack_resume_other_case", "dem pack " GRANPEN_SOURCE_DIR "/cases/study/tiny_dem.toml --resume FIX/pack_ok -o out --quiet", "pack_ok/checkpoint.bin: checkpoint belongs to another case or run (this is dem pack)"},
+    {"pack_resume_repose_checkpoint", "dem pack " PACK_CASE " --resume FIX/repose_ok -o out --quiet", "repose_ok/checkpoint.bin: checkpoint belongs to another case or run (this is dem pack) (repose|"},
+    {"repose_resume_missing", "dem repose " REPOSE_CASE " --resume FIX/repose_none -o out --quiet", "repose_none/checkpoint.bin"},
+    {"repose_resume_truncated", "dem repose " REPOSE_CASE " --resume FIX/repose_trunc -o out --quiet", "repose_trunc/checkpoint.bin: checkpoint is truncated"},
+    {"repose_resume_corrupted", "dem repose " REPOSE_CASE " --resume FIX/repose_flip -o out --quiet", "repose_flip/checkpoint.bin: checkpoint is truncated or corrupted (checksum mismatch)"},
+    {"repose_resume_old_version", "dem repose " REPOSE_CASE " --resume FIX/repose_v1 -o out --quiet", "repose_v1/checkpoint.bin: checkpoint version 1, this granpen reads version 2"},
+    {"repose_resume_other_case", "dem repose " GRANPEN_SOURCE_DIR "/cases/dem/repose_small.toml --resume FIX/repose_ok -o out --quiet", "repose_ok/checkpoint.bin: checkpoint belongs to another case or run (this is dem repose)"},
+    {"repose_resume_pack_checkpoint", "dem repose " REPOSE_CASE " --resume FIX/pack_ok -o out --quiet", "pack_ok/checkpoint.bin: checkpoint belongs to another case or run (this is dem repose) (pack|"},
+    // granpen fields: a truncated and a corrupted snapshot (the snapshot fuzz target's seed).
+    {"fields_snapshot_truncated", "fields FIX/snap_trunc.bin -o out", "snap_trunc.bin: snapshot is truncated or corrupted (checksum mismatch)"},
+    {"fields_snapshot_corrupted", "fields FIX/snap_flip.bin -o out", "snap_flip.bin: snapshot is truncated or corrupted (checksum mismatch)"},
+    // granpen run STUDY: the study is refused before the output folder is made (checked below:
+    // nothing at all may be left, not even an empty granpen-run/).
+    {"run_study_unknown", "run FIX/study_unknown.toml", "radiuss"},
+    {"run_study_parsecs", "run FIX/study_parsecs286.toml", "cone radius R ('cases.s30.radius'"},
+    {"run_study_nan", "run FIX/study_nan.toml", "radius"},
+    {"run_study_inf", "run FIX/study_inf.toml", "cohesion"},
+    {"run_study_negative_n", "run FIX/study_negn.toml", "slip-line refinement n ('study.slipline_n'"},
+    {"run_study_negative_cohesion", "run FIX/study_negC.toml", "cohesion"},
+    {"run_study_empty", "run FIX/empty.toml", "empty.toml"},
+    {"run_study_garbage", "run FIX/garbage.bin", "garbage.bin"},
+    {"run_study_missing", "run FIX/none.toml", "none.toml"},
+    {"run_study_missing_reference", "run FIX/study_missingref.toml --out-dir r", "no-such.csv"},
+    {"run_threads_negative", "run FIX/study_ok.toml --threads -1", "--threads = -1"},
     // granpen compare: study files.
     {"compare_empty", "compare FIX/empty.toml", "empty.toml"},
     {"compare_garbage", "compare FIX/garbage.bin", "garbage.bin"},
@@ -335,6 +399,9 @@ TEST_P(BadInput, OneLineNamingTheParameterNonZeroExitNoFile) {
   for (const auto& e : fs::recursive_directory_iterator(dir))
     if (!e.is_directory()) left.push_back(e.path().string());
   EXPECT_TRUE(left.empty()) << "files left behind by " << args << ": " << ::testing::PrintToString(left);
+  if (c.name.rfind("run_", 0) == 0) {  // granpen run: not even its output folder
+    EXPECT_TRUE(fs::is_empty(dir)) << "granpen run left " << ::testing::PrintToString(listing(dir));
+  }
   EXPECT_EQ(listing(fix), fixtures_before) << "the inputs were changed by " << args;
   fs::remove_all(dir);
 }
