@@ -74,12 +74,20 @@ struct Epsd3Params {
   double damping = 0.0;    // eta_r
 };
 
-/// epsd3 rolling torque on i. `m_spring` (history) is the elastic torque; `i_eff` the
-/// effective rolling inertia 1 / (1/(I_i + m_i r_i^2) + 1/(I_j + m_j r_j^2)).
-inline Vec3 epsd3_rolling_torque(Vec3& m_spring, const Vec3& omega_r, const Vec3& n,
-                                 const Epsd3Params& p, double r_eff, double kn, double i_eff,
-                                 double fn, double dt, bool& at_limit) {
-  const double kr = p.stiffness * kn * p.mu_r * p.mu_r * r_eff * r_eff;
+/// epsd3 rolling stiffness k_r = k_f k_n mu_r^2 r*^2.
+inline double epsd3_stiffness(const Epsd3Params& p, double r_eff, double kn) {
+  return p.stiffness * kn * p.mu_r * p.mu_r * r_eff * r_eff;
+}
+/// epsd3 rolling damping coefficient eta_r 2 sqrt(I_r k_r).
+inline double epsd3_damping(const Epsd3Params& p, double i_eff, double kr) {
+  return p.damping * 2.0 * std::sqrt(i_eff * kr);
+}
+
+/// epsd3 rolling torque on i from the precomputed stiffness `kr` and damping coefficient
+/// `damp` (the history-free parts, computed ahead for a batch of contacts).
+inline Vec3 epsd3_rolling_torque_kr(Vec3& m_spring, const Vec3& omega_r, const Vec3& n,
+                                    const Epsd3Params& p, double r_eff, double kr, double damp,
+                                    double fn, double dt, bool& at_limit) {
   m_spring = tangential_part(m_spring, n);
   m_spring -= omega_r * (kr * dt);
   const double m_max = p.mu_r * r_eff * std::abs(fn);
@@ -90,7 +98,17 @@ inline Vec3 epsd3_rolling_torque(Vec3& m_spring, const Vec3& omega_r, const Vec3
     return m_spring;
   }
   at_limit = false;
-  return m_spring - omega_r * (p.damping * 2.0 * std::sqrt(i_eff * kr));
+  return m_spring - omega_r * damp;
+}
+
+/// epsd3 rolling torque on i. `m_spring` (history) is the elastic torque; `i_eff` the
+/// effective rolling inertia 1 / (1/(I_i + m_i r_i^2) + 1/(I_j + m_j r_j^2)).
+inline Vec3 epsd3_rolling_torque(Vec3& m_spring, const Vec3& omega_r, const Vec3& n,
+                                 const Epsd3Params& p, double r_eff, double kn, double i_eff,
+                                 double fn, double dt, bool& at_limit) {
+  const double kr = epsd3_stiffness(p, r_eff, kn);
+  return epsd3_rolling_torque_kr(m_spring, omega_r, n, p, r_eff, kr, epsd3_damping(p, i_eff, kr),
+                                 fn, dt, at_limit);
 }
 
 }  // namespace granpen::dem

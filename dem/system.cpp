@@ -420,6 +420,7 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
       std::uint32_t* __restrict bk = b.k.data();
       std::uint32_t* __restrict bi = b.row.data();
       std::uint32_t* __restrict zk = b.zero_k.data();
+      std::uint32_t* __restrict bj = b.j.data();
       double* __restrict bx = b.dx.data(); double* __restrict by = b.dy.data();
       double* __restrict bz = b.dz.data(); double* __restrict bs = b.rsum.data();
       for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
@@ -432,7 +433,7 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
           keep = touching || hist[k * stride + Layout::kOffBond] != 0.0;
           b.touch[cnt] = touching ? 1 : 0;
         }
-        bk[cnt] = k; bi[cnt] = static_cast<std::uint32_t>(i);
+        bk[cnt] = k; bi[cnt] = static_cast<std::uint32_t>(i); bj[cnt] = j;
         bx[cnt] = dx; by[cnt] = dy; bz[cnt] = dz; bs[cnt] = rsum;
         cnt += keep ? 1 : 0;
         zk[zc] = k;  // out of contact: its springs relax (below)
@@ -447,35 +448,98 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
       double* h = hist + static_cast<std::size_t>(b.zero_k[z]) * stride;
       for (int s = 0; s < Layout::kWallStride; ++s) h[s] = 0.0;
     }
-    // ---- pass 2: normal, overlap and Hertz coefficients (vectorised) ------------------------
+    // ---- pass 2: everything that does not depend on the history (vectorised) ---------------
+    // normal, overlap, Hertz coefficients, relative velocities at the contact point, the
+    // normal force, the rolling / twisting angular velocities and (cdt) the rolling torque.
+    double exceed = -1.0;  // > 0: some overlap beyond the divergence bound
     {
       const std::uint32_t* __restrict bk = b.k.data();
+      const std::uint32_t* __restrict bi = b.row.data();
+      const std::uint32_t* __restrict bj = b.j.data();
       const double* __restrict bx = b.dx.data(); const double* __restrict by = b.dy.data();
       const double* __restrict bz = b.dz.data(); const double* __restrict bs = b.rsum.data();
       double* __restrict nx = b.nx.data(); double* __restrict ny = b.ny.data();
       double* __restrict nz = b.nz.data(); double* __restrict bd = b.delta.data();
-      double* __restrict kn = b.kn.data(); double* __restrict kt = b.kt.data();
-      double* __restrict gn = b.gn.data(); double* __restrict gt = b.gt.data();
+      double* __restrict bkt = b.kt.data(); double* __restrict bgt = b.gt.data();
+      double* __restrict bkn = b.kn.data(); double* __restrict bgn = b.gn.data();
       double* __restrict bre = b.r_eff.data(); double* __restrict bme = b.m_eff.data();
-      double* __restrict dist = b.dist.data();
-      for (std::size_t c = 0; c < cnt; ++c) {  // gathers of the pair constants (sequential k)
-        bre[c] = pc[bk[c]].r_eff;
-        bme[c] = pc[bk[c]].m_eff;
+      double* __restrict bie = b.i_eff.data();
+      double* __restrict dist = b.dist.data(); double* __restrict bvn = b.vn.data();
+      double* __restrict bfn = b.fn.data();
+      double* __restrict tvx = b.vtx.data(); double* __restrict tvy = b.vty.data();
+      double* __restrict tvz = b.vtz.data();
+      double* __restrict rwx = b.wrx.data(); double* __restrict rwy = b.wry.data();
+      double* __restrict rwz = b.wrz.data(); double* __restrict bws = b.ws.data();
+      double* __restrict bkr = b.kr.data(); double* __restrict bdr = b.damp_r.data();
+      double* __restrict gri = b.ri.data(); double* __restrict grj = b.rj.data();
+      double* __restrict gvx = b.vrx.data(); double* __restrict gvy = b.vry.data();
+      double* __restrict gvz = b.vrz.data();
+      double* __restrict gwix = b.wix.data(); double* __restrict gwiy = b.wiy.data();
+      double* __restrict gwiz = b.wiz.data();
+      double* __restrict gwjx = b.wjx.data(); double* __restrict gwjy = b.wjy.data();
+      double* __restrict gwjz = b.wjz.data();
+      const double lim_ov = max_ov;
+      // gathers into the batch (scalar loads; the loop below then reads contiguous arrays)
+      for (std::size_t c = 0; c < cnt; ++c) {
+        const PairConstants& pk = pc[bk[c]];
+        bre[c] = pk.r_eff;
+        bme[c] = pk.m_eff;
+        bie[c] = pk.i_eff;
+        const std::uint32_t ii = bi[c], j = bj[c];
+        gri[c] = rad[ii]; grj[c] = rad[j];
+        gvx[c] = vx[ii] - vx[j]; gvy[c] = vy[ii] - vy[j]; gvz[c] = vz[ii] - vz[j];
+        gwix[c] = wx[ii]; gwiy[c] = wy[ii]; gwiz[c] = wz[ii];
+        gwjx[c] = wx[j]; gwjy[c] = wy[j]; gwjz[c] = wz[j];
       }
-#pragma omp simd
+#pragma omp simd reduction(max : exceed)
       for (std::size_t c = 0; c < cnt; ++c) {
         const double rsq = bx[c] * bx[c] + by[c] * by[c] + bz[c] * bz[c];
         const double r = std::sqrt(rsq);
         const double inv = 1.0 / r;
-        nx[c] = bx[c] * inv; ny[c] = by[c] * inv; nz[c] = bz[c] * inv;
+        const Vec3 nrm{bx[c] * inv, by[c] * inv, bz[c] * inv};
+        nx[c] = nrm.x; ny[c] = nrm.y; nz[c] = nrm.z;
         dist[c] = r;
         const double delta = bs[c] - r;
         bd[c] = delta;
+        const double ri = gri[c], rj = grj[c];
+        exceed = std::max(exceed, delta - lim_ov * std::min(ri, rj));
         // a pair held only by its bridge (delta < 0) gets NaN coefficients that are not read
         const HertzCoefficients hc = hertz_coefficients(m.elastic, m.xi, bre[c], bme[c], delta);
-        kn[c] = hc.kn; kt[c] = hc.kt; gn[c] = hc.gn; gt[c] = hc.gt;
+        bkt[c] = hc.kt; bgt[c] = hc.gt;
+        const Vec3 wi{gwix[c], gwiy[c], gwiz[c]}, wj{gwjx[c], gwjy[c], gwjz[c]};
+        const Vec3 vr{gvx[c], gvy[c], gvz[c]};
+        const double vn = dot(vr, nrm);
+        bvn[c] = vn;
+        const double cri = ri - 0.5 * delta, crj = rj - 0.5 * delta;
+        const Vec3 vt = vr - nrm * vn - cross(wi * cri + wj * crj, nrm);
+        tvx[c] = vt.x; tvy[c] = vt.y; tvz[c] = vt.z;
+        const double fn = hertz_normal_force(hc, delta, vn);
+        bfn[c] = fn;
+        if constexpr (R != RollingModel::kNone || Twist) {
+          const Vec3 wrel = wi - wj;
+          const double ws = dot(wrel, nrm);
+          bws[c] = ws;
+          Vec3 wr = wrel - nrm * ws;
+          if constexpr (R == RollingModel::kCdt) wr = cdt_rolling_torque(wr, m.epsd3.mu_r, bre[c], fn);
+          if constexpr (R == RollingModel::kEpsd3) {
+            const double kr = epsd3_stiffness(m.epsd3, bre[c], hc.kn);
+            bkr[c] = kr;
+            bdr[c] = epsd3_damping(m.epsd3, bie[c], kr);
+          }
+          if constexpr (R == RollingModel::kJiang) { bkn[c] = hc.kn; bgn[c] = hc.gn; }
+          rwx[c] = wr.x; rwy[c] = wr.y; rwz[c] = wr.z;  // cdt: the rolling torque itself
+        }
       }
     }
+    if (exceed > 0.0)  // find the first row with an overlap beyond the bound
+      for (std::size_t c = 0; c < cnt; ++c) {
+        const std::size_t ii = b.row[c];
+        if ((!Bond || b.touch[c] != 0) &&
+            b.delta[c] > max_ov * std::min(rad[ii], rad[b.j[c]])) {
+          bad = std::min(bad, ii);
+          break;
+        }
+      }
     // ---- pass 3: history, torques, scatter, in list order ----------------------------------
     std::size_t row = row0;
     Vec3 fi, ti;
@@ -489,23 +553,20 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
       const std::size_t ii = b.row[c];
       while (row < ii) flush(row++);
       const std::uint32_t k = b.k[c];
-      const std::uint32_t j = nj[k];
+      const std::uint32_t j = b.j[c];
       double* h = hist + k * stride;
       const Vec3 nrm{b.nx[c], b.ny[c], b.nz[c]};
       const double delta = b.delta[c];
-      const double ri = rad[ii], rj = rad[j];
-      const Vec3 vi{vx[ii], vy[ii], vz[ii]};
-      const Vec3 vj{vx[j], vy[j], vz[j]};
+      const double vn = b.vn[c];
       if constexpr (Bond) {
         if (b.touch[c] == 0) {  // separated, the bridge still exists (Eq. 6)
-          const double rsum = ri + rj, r = b.dist[c];
-          const double vn = dot(vi - vj, nrm);
+          const double rsum = b.rsum[c], r = b.dist[c];
           const double fb = bond_force(m.bond, rsum, r - rsum, vn, h[Layout::kOffBond]);
           if (fb > 0.0) {
             const Vec3 fc = nrm * (-fb);
             if constexpr (Record)
               rec->push_back({static_cast<std::uint32_t>(ii), j, fc,
-                              Vec3{px[ii], py[ii], pz[ii]} - nrm * (0.5 * (r + ri - rj))});
+                              Vec3{px[ii], py[ii], pz[ii]} - nrm * (0.5 * (r + rad[ii] - rad[j]))});
             fi += fc;
             f[kForceComponents * j + 0] -= fc.x;
             f[kForceComponents * j + 1] -= fc.y;
@@ -514,45 +575,45 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
           continue;
         }
       }
-      if (delta > max_ov * std::min(ri, rj)) bad = std::min(bad, ii);
-      const PairConstants& pk = pc[k];
-      const double r_eff = pk.r_eff;
-      const HertzCoefficients hc{b.kn[c], b.kt[c], b.gn[c], b.gt[c]};
-      const Vec3 wi{wx[ii], wy[ii], wz[ii]};
-      const Vec3 wj{wx[j], wy[j], wz[j]};
-      const Vec3 vr = vi - vj;
-      const double vn = dot(vr, nrm);
-      const double cri = ri - 0.5 * delta, crj = rj - 0.5 * delta;
-      const Vec3 vt = vr - nrm * vn - cross(wi * cri + wj * crj, nrm);
-      const double fn = hertz_normal_force(hc, delta, vn);
+      const double r_eff = b.r_eff[c];
+      const double fn = b.fn[c];
+      const double cri = b.ri[c] - 0.5 * delta, crj = b.rj[c] - 0.5 * delta;
+      const Vec3 vt{b.vtx[c], b.vty[c], b.vtz[c]};
       Vec3 s{h[0], h[1], h[2]};
       bool sliding = false;
-      const Vec3 ft = tangential_force(s, vt, nrm, hc.kt, hc.gt, m.mu_pp, fn, dt, sliding);
+      const Vec3 ft = tangential_force(s, vt, nrm, b.kt[c], b.gt[c], m.mu_pp, fn, dt, sliding);
       h[0] = s.x; h[1] = s.y; h[2] = s.z;
       Vec3 force = nrm * fn + ft;
       const Vec3 nxft = cross(nrm, ft);
       Vec3 tq_i = nxft * (-cri);
       Vec3 tq_j = nxft * (-crj);
-      if constexpr (R != RollingModel::kNone || Twist) {
-        const Vec3 wrel = wi - wj;
-        const double ws = dot(wrel, nrm);
-        if constexpr (R != RollingModel::kNone) {
-          const Vec3 wr = wrel - nrm * ws;
-          const Vec3 mr = rolling_torque<R>(h + Layout::kOffRolling, wr, nrm, m, r_eff, hc.kn,
-                                            hc.gn, pk.i_eff, fn, dt);
-          tq_i += mr;
-          tq_j -= mr;
-        }
-        if constexpr (Twist) {
+      if constexpr (R != RollingModel::kNone) {
+        const Vec3 wr{b.wrx[c], b.wry[c], b.wrz[c]};
+        Vec3 mr;
+        if constexpr (R == RollingModel::kCdt) {
+          mr = wr;  // computed in pass 2 (no history)
+        } else {
+          double* hr = h + Layout::kOffRolling;
+          Vec3 th{hr[0], hr[1], hr[2]};
           bool lim = false;
-          const double ms = jiang_twisting_torque(h[Layout::kOffTwisting], ws, m.chi, r_eff, hc.kt,
-                                                  hc.gt, m.mu_pp, fn, dt, lim);
-          tq_i += nrm * ms;
-          tq_j -= nrm * ms;
+          if constexpr (R == RollingModel::kJiang)
+            mr = jiang_rolling_torque(th, wr, nrm, m.chi, r_eff, b.kn[c], b.gn[c], fn, dt, lim);
+          else
+            mr = epsd3_rolling_torque_kr(th, wr, nrm, m.epsd3, r_eff, b.kr[c], b.damp_r[c], fn, dt, lim);
+          hr[0] = th.x; hr[1] = th.y; hr[2] = th.z;
         }
+        tq_i += mr;
+        tq_j -= mr;
+      }
+      if constexpr (Twist) {
+        bool lim = false;
+        const double ms = jiang_twisting_torque(h[Layout::kOffTwisting], b.ws[c], m.chi, r_eff, b.kt[c],
+                                                b.gt[c], m.mu_pp, fn, dt, lim);
+        tq_i += nrm * ms;
+        tq_j -= nrm * ms;
       }
       if constexpr (Bond) {
-        const double fb = bond_force(m.bond, ri + rj, -delta, vn, h[Layout::kOffBond]);
+        const double fb = bond_force(m.bond, b.rsum[c], -delta, vn, h[Layout::kOffBond]);
         force -= nrm * fb;
       }
       if constexpr (Record)

@@ -163,18 +163,27 @@ class System {
   struct PairBatch {
     static constexpr std::size_t kBatch = 128;  // candidates gathered before the passes run
     std::size_t capacity = 0;
-    std::vector<std::uint32_t> k, row, zero_k;  // list slot, row (particle i), pairs out of contact
-    std::vector<double> dx, dy, dz, rsum, r_eff, m_eff;            // inputs
-    std::vector<double> nx, ny, nz, dist, delta, kn, kt, gn, gt;   // normal, distance, Hertz
-    std::vector<std::uint8_t> touch;                               // in contact (else bridge only)
+    std::vector<std::uint32_t> k, row, j, zero_k;  // list slot, particles i and j; pairs out of contact
+    std::vector<std::uint8_t> touch;               // in contact (else held by its bridge only)
+    // inputs (gathered), then the history-free quantities of pass 2 (vt: tangential relative
+    // velocity at the contact point; wr: rolling angular velocity, for cdt the rolling torque;
+    // ws: twisting angular velocity; kr, damp_r: epsd3 stiffness and damping)
+    std::vector<double> dx, dy, dz, rsum, r_eff, m_eff, i_eff, ri, rj, vrx, vry, vrz, wix, wiy, wiz,
+        wjx, wjy, wjz;
+    std::vector<double> nx, ny, nz, dist, delta, kn, kt, gn, gt, vn, fn, vtx, vty, vtz, wrx, wry,
+        wrz, ws, kr, damp_r;
+    [[nodiscard]] std::vector<std::vector<double>*> doubles() {
+      return {&dx, &dy, &dz, &rsum, &r_eff, &m_eff, &i_eff, &ri, &rj, &vrx, &vry, &vrz, &wix, &wiy,
+              &wiz, &wjx, &wjy, &wjz, &nx, &ny, &nz, &dist, &delta, &kn, &kt, &gn, &gt, &vn, &fn,
+              &vtx, &vty, &vtz, &wrx, &wry, &wrz, &ws, &kr, &damp_r};
+    }
     void reserve(std::size_t cap) {
       capacity = cap;
-      for (auto* v : {&k, &row, &zero_k}) v->resize(cap);
-      for (auto* v : {&dx, &dy, &dz, &rsum, &r_eff, &m_eff, &nx, &ny, &nz, &dist, &delta, &kn, &kt, &gn, &gt})
-        v->resize(cap);
+      for (auto* v : {&k, &row, &j, &zero_k}) v->resize(cap);
+      for (auto* v : doubles()) v->resize(cap);
       touch.resize(cap);
     }
-    [[nodiscard]] std::size_t bytes() const { return capacity * (3 * 4 + 15 * 8 + 1); }
+    [[nodiscard]] std::size_t bytes() const { return capacity * (4 * 4 + 38 * 8 + 1); }
   };
   std::vector<PairBatch> batch_;
   // Wall histories: one record per particle for the floor and for the cone.
