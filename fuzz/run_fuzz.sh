@@ -4,7 +4,9 @@
 # stays small), crashing inputs to fuzz/crashes/<target>/. Prints one line per target:
 #   <target> <executions> <seconds> <status>
 # FUZZ_MAX_TIME=SECONDS also stops each target after that long (libFuzzer -max_total_time; the
-# line then shows the executions actually run). Not run in CI (docs/reliability.md records the
+# line then shows the executions actually run). FUZZ_TIMEOUT=SECONDS (default 10) is the limit
+# above which one input counts as a hang; it is wall time, so raise it where the fuzzer may be
+# paused (SIGSTOP) by someone else's timing runs. Not run in CI (docs/reliability.md records the
 # counts).
 set -uo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -25,7 +27,7 @@ for t in "${targets[@]}"; do
   case $t in checkpoint|snapshot) max_len=16384 ;; resume) max_len=32768 ;; esac
   limit=()
   [ -n "${FUZZ_MAX_TIME:-}" ] && limit=(-max_total_time="$FUZZ_MAX_TIME")
-  "$exe" -runs="$runs" "${limit[@]}" -max_len=$max_len -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  "$exe" -runs="$runs" "${limit[@]}" -max_len=$max_len -timeout="${FUZZ_TIMEOUT:-10}" -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$here/crashes/$t/" "$work/$t" "$here/corpus/$t" > "$work/$t.log" 2>&1
   rc=$?
   secs=$(( $(date +%s) - start ))
