@@ -61,10 +61,11 @@ inline double jiang_twisting_torque(double& theta_s, double omega_s, double chi,
 
 /// cdt rolling torque on i: magnitude mu_r r* |F_n| against the relative rolling angular
 /// velocity `omega_r` (already in the tangent plane); zero when omega_r is exactly zero.
-inline Vec3 cdt_rolling_torque(const Vec3& omega_r, double mu_r, double r_eff, double fn) {
+inline Vec3 cdt_rolling_torque(Vec3 omega_r, double mu_r, double r_eff, double fn) {
   const double w2 = dot(omega_r, omega_r);
-  if (!(w2 > 0.0)) return {};
-  return omega_r * (-mu_r * r_eff * std::abs(fn) / std::sqrt(w2));
+  // a select instead of an early return, so that a batch of contacts vectorises (same values)
+  const Vec3 m = omega_r * (-mu_r * r_eff * std::abs(fn) / std::sqrt(w2));
+  return w2 > 0.0 ? m : Vec3{};
 }
 
 /// LIGGGHTS epsd3 parameters of one pair type.

@@ -451,7 +451,6 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
     // ---- pass 2: everything that does not depend on the history (vectorised) ---------------
     // normal, overlap, Hertz coefficients, relative velocities at the contact point, the
     // normal force, the rolling / twisting angular velocities and (cdt) the rolling torque.
-    double exceed = -1.0;  // > 0: some overlap beyond the divergence bound
     {
       const std::uint32_t* __restrict bk = b.k.data();
       const std::uint32_t* __restrict bi = b.row.data();
@@ -478,7 +477,11 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
       double* __restrict gwiz = b.wiz.data();
       double* __restrict gwjx = b.wjx.data(); double* __restrict gwjy = b.wjy.data();
       double* __restrict gwjz = b.wjz.data();
-      const double lim_ov = max_ov;
+      // the model's constants as locals: loads through the model reference inside the loop
+      // below stop GCC from vectorising it
+      const ElasticPair el = m.elastic;
+      const double xi_d = m.xi;
+      const Epsd3Params ep = m.epsd3;
       // gathers into the batch (scalar loads; the loop below then reads contiguous arrays)
       for (std::size_t c = 0; c < cnt; ++c) {
         const PairConstants& pk = pc[bk[c]];
@@ -491,55 +494,60 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
         gwix[c] = wx[ii]; gwiy[c] = wy[ii]; gwiz[c] = wz[ii];
         gwjx[c] = wx[j]; gwjy[c] = wy[j]; gwjz[c] = wz[j];
       }
-#pragma omp simd reduction(max : exceed)
+      // Written in scalar components: a Vec3 temporary inside an omp-simd loop becomes a
+      // per-lane array that GCC 12 cannot vectorise (a 3-element group). The operations and
+      // their order are those of the Vec3 expressions in the comments, so the numbers are the
+      // same as the one-pass kernel's.
+#pragma omp simd
       for (std::size_t c = 0; c < cnt; ++c) {
         const double rsq = bx[c] * bx[c] + by[c] * by[c] + bz[c] * bz[c];
         const double r = std::sqrt(rsq);
         const double inv = 1.0 / r;
-        const Vec3 nrm{bx[c] * inv, by[c] * inv, bz[c] * inv};
-        nx[c] = nrm.x; ny[c] = nrm.y; nz[c] = nrm.z;
+        const double n_x = bx[c] * inv, n_y = by[c] * inv, n_z = bz[c] * inv;  // nrm = d / r
+        nx[c] = n_x; ny[c] = n_y; nz[c] = n_z;
         dist[c] = r;
         const double delta = bs[c] - r;
         bd[c] = delta;
         const double ri = gri[c], rj = grj[c];
-        exceed = std::max(exceed, delta - lim_ov * std::min(ri, rj));
         // a pair held only by its bridge (delta < 0) gets NaN coefficients that are not read
-        const HertzCoefficients hc = hertz_coefficients(m.elastic, m.xi, bre[c], bme[c], delta);
+        const HertzCoefficients hc = hertz_coefficients(el, xi_d, bre[c], bme[c], delta);
         bkt[c] = hc.kt; bgt[c] = hc.gt;
-        const Vec3 wi{gwix[c], gwiy[c], gwiz[c]}, wj{gwjx[c], gwjy[c], gwjz[c]};
-        const Vec3 vr{gvx[c], gvy[c], gvz[c]};
-        const double vn = dot(vr, nrm);
+        const double vr_x = gvx[c], vr_y = gvy[c], vr_z = gvz[c];
+        const double vn = vr_x * n_x + vr_y * n_y + vr_z * n_z;  // dot(vr, nrm)
         bvn[c] = vn;
         const double cri = ri - 0.5 * delta, crj = rj - 0.5 * delta;
-        const Vec3 vt = vr - nrm * vn - cross(wi * cri + wj * crj, nrm);
-        tvx[c] = vt.x; tvy[c] = vt.y; tvz[c] = vt.z;
+        // vt = vr - nrm vn - cross(wi cri + wj crj, nrm)
+        const double u_x = gwix[c] * cri + gwjx[c] * crj, u_y = gwiy[c] * cri + gwjy[c] * crj,
+                     u_z = gwiz[c] * cri + gwjz[c] * crj;
+        tvx[c] = (vr_x - n_x * vn) - (u_y * n_z - u_z * n_y);
+        tvy[c] = (vr_y - n_y * vn) - (u_z * n_x - u_x * n_z);
+        tvz[c] = (vr_z - n_z * vn) - (u_x * n_y - u_y * n_x);
         const double fn = hertz_normal_force(hc, delta, vn);
         bfn[c] = fn;
         if constexpr (R != RollingModel::kNone || Twist) {
-          const Vec3 wrel = wi - wj;
-          const double ws = dot(wrel, nrm);
+          // wrel = wi - wj, ws = dot(wrel, nrm), wr = wrel - nrm ws
+          const double q_x = gwix[c] - gwjx[c], q_y = gwiy[c] - gwjy[c], q_z = gwiz[c] - gwjz[c];
+          const double ws = q_x * n_x + q_y * n_y + q_z * n_z;
           bws[c] = ws;
-          Vec3 wr = wrel - nrm * ws;
-          if constexpr (R == RollingModel::kCdt) wr = cdt_rolling_torque(wr, m.epsd3.mu_r, bre[c], fn);
+          double wr_x = q_x - n_x * ws, wr_y = q_y - n_y * ws, wr_z = q_z - n_z * ws;
+          if constexpr (R == RollingModel::kCdt) {  // cdt_rolling_torque(wr, mu_r, r*, fn)
+            const double w2 = wr_x * wr_x + wr_y * wr_y + wr_z * wr_z;
+            const double k = -ep.mu_r * bre[c] * std::abs(fn) / std::sqrt(w2);
+            const bool rolling = w2 > 0.0;
+            wr_x = rolling ? wr_x * k : 0.0;
+            wr_y = rolling ? wr_y * k : 0.0;
+            wr_z = rolling ? wr_z * k : 0.0;
+          }
           if constexpr (R == RollingModel::kEpsd3) {
-            const double kr = epsd3_stiffness(m.epsd3, bre[c], hc.kn);
+            const double kr = epsd3_stiffness(ep, bre[c], hc.kn);
             bkr[c] = kr;
-            bdr[c] = epsd3_damping(m.epsd3, bie[c], kr);
+            bdr[c] = epsd3_damping(ep, bie[c], kr);
           }
           if constexpr (R == RollingModel::kJiang) { bkn[c] = hc.kn; bgn[c] = hc.gn; }
-          rwx[c] = wr.x; rwy[c] = wr.y; rwz[c] = wr.z;  // cdt: the rolling torque itself
+          rwx[c] = wr_x; rwy[c] = wr_y; rwz[c] = wr_z;  // cdt: the rolling torque itself
         }
       }
     }
-    if (exceed > 0.0)  // find the first row with an overlap beyond the bound
-      for (std::size_t c = 0; c < cnt; ++c) {
-        const std::size_t ii = b.row[c];
-        if ((!Bond || b.touch[c] != 0) &&
-            b.delta[c] > max_ov * std::min(rad[ii], rad[b.j[c]])) {
-          bad = std::min(bad, ii);
-          break;
-        }
-      }
     // ---- pass 3: history, torques, scatter, in list order ----------------------------------
     std::size_t row = row0;
     Vec3 fi, ti;
@@ -575,6 +583,7 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
           continue;
         }
       }
+      if (delta > max_ov * std::min(b.ri[c], b.rj[c])) bad = std::min(bad, ii);
       const double r_eff = b.r_eff[c];
       const double fn = b.fn[c];
       const double cri = b.ri[c] - 0.5 * delta, crj = b.rj[c] - 0.5 * delta;

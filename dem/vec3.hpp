@@ -3,25 +3,28 @@
 // structure-of-arrays in dem/particles.hpp).
 #include <cmath>
 
+// Everything takes Vec3 by value (three doubles in registers): no address is taken, so a loop
+// of Vec3 arithmetic under `omp simd` keeps its temporaries in vector registers.
+
 namespace granpen::dem {
 
 struct Vec3 {
   double x = 0.0, y = 0.0, z = 0.0;
-  constexpr Vec3& operator+=(const Vec3& o) { x += o.x; y += o.y; z += o.z; return *this; }
-  constexpr Vec3& operator-=(const Vec3& o) { x -= o.x; y -= o.y; z -= o.z; return *this; }
+  constexpr Vec3& operator+=(Vec3 o) { x += o.x; y += o.y; z += o.z; return *this; }
+  constexpr Vec3& operator-=(Vec3 o) { x -= o.x; y -= o.y; z -= o.z; return *this; }
   constexpr Vec3& operator*=(double s) { x *= s; y *= s; z *= s; return *this; }
 };
-constexpr Vec3 operator+(Vec3 a, const Vec3& b) { return a += b; }
-constexpr Vec3 operator-(Vec3 a, const Vec3& b) { return a -= b; }
-constexpr Vec3 operator-(const Vec3& a) { return {-a.x, -a.y, -a.z}; }
+constexpr Vec3 operator+(Vec3 a, Vec3 b) { return a += b; }
+constexpr Vec3 operator-(Vec3 a, Vec3 b) { return a -= b; }
+constexpr Vec3 operator-(Vec3 a) { return {-a.x, -a.y, -a.z}; }
 constexpr Vec3 operator*(Vec3 a, double s) { return a *= s; }
 constexpr Vec3 operator*(double s, Vec3 a) { return a *= s; }
-constexpr double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-constexpr Vec3 cross(const Vec3& a, const Vec3& b) {
+constexpr double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+constexpr Vec3 cross(Vec3 a, Vec3 b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+inline double norm(Vec3 a) { return std::sqrt(dot(a, a)); }
 /// The part of `a` normal to the unit vector `n`.
-constexpr Vec3 tangential_part(const Vec3& a, const Vec3& n) { return a - n * dot(a, n); }
+constexpr Vec3 tangential_part(Vec3 a, Vec3 n) { return a - n * dot(a, n); }
 
 }  // namespace granpen::dem
