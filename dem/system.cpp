@@ -65,7 +65,7 @@ void get_vec(const std::string& in, std::size_t& pos, std::vector<T>& v) {
   // n * sizeof(T) could wrap for a corrupted count: compare by division.
   if (n > (in.size() - pos) / sizeof(T)) throw FileError("checkpoint is truncated");
   v.resize(n);
-  std::memcpy(v.data(), in.data() + pos, n * sizeof(T));
+  if (n != 0) std::memcpy(v.data(), in.data() + pos, n * sizeof(T));  // data() may be null if empty
   pos += n * sizeof(T);
 }
 
@@ -199,12 +199,22 @@ void System::rebuild() {
   const double cy = cfg_.width_y / static_cast<double>(ny);
   const auto [zmin_it, zmax_it] = std::minmax_element(p_.z.begin(), p_.z.end());
   const double zmin = *zmin_it;
-  const auto nz = static_cast<std::size_t>(std::floor((*zmax_it - zmin) / cell)) + 1;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(p_.x[i] + p_.y[i] + p_.z[i])) diverged(i, "non-finite position");
+  // Cell indices are 32-bit and the grid is allocated: a state whose grains span more cells
+  // than that (a grain far away from the layer) is refused, not allocated.
+  const double zcells = std::floor((*zmax_it - zmin) / cell) + 1.0;
+  constexpr double kMaxCells = 1u << 26;
+  if (!(zcells * static_cast<double>(nx * ny) <= kMaxCells))
+    throw ComputeError("grains span z = " + format_number(zmin * 1e3) + " ... " +
+                       format_number(*zmax_it * 1e3) + " mm, more than " + format_number(kMaxCells) +
+                       " neighbour cells of " + format_number(cell * 1e3) +
+                       " mm: a grain has left the layer (diverged run or corrupted state)");
+  const auto nz = static_cast<std::size_t>(zcells);
   const std::size_t ncell = nx * ny * nz;
   std::vector<std::uint32_t> cell_of(n);
-  auto clampi = [](double v, std::size_t m) {
-    const auto k = static_cast<std::ptrdiff_t>(std::floor(v));
-    return static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(k, 0, static_cast<std::ptrdiff_t>(m) - 1));
+  auto clampi = [](double v, std::size_t m) {  // clamped as a double: no out-of-range conversion
+    return static_cast<std::size_t>(std::clamp(std::floor(v), 0.0, static_cast<double>(m) - 1.0));
   };
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t ix = clampi(p_.x[i] / cx, nx), iy = clampi(p_.y[i] / cy, ny),
