@@ -366,17 +366,19 @@ void System::fill_pair_constants() {
 
 template <RollingModel R, bool Twist, bool Bond, bool Record>
 void System::pair_rows(std::size_t t, std::size_t& bad) {
-  // Runs inside the step's parallel region. Two passes over batches of whole rows:
+  // Runs inside the step's parallel region. Three passes over batches of whole rows:
   //  1. for every listed pair: the periodic distance; touching pairs (and, with the bond, pairs
   //     whose bridge still exists) are compacted into the batch, the rest have their springs
   //     relaxed. No data-dependent branch per pair.
-  //  2. over the compacted batch, a loop without branches or gathers that the compiler
-  //     vectorises: the square roots and division of the normal, the overlap and the Hertz
-  //     coefficients.
+  //  2. over the compacted batch: a gather loop, then a loop without branches or gathers that
+  //     the compiler vectorises (omp simd): everything that does not depend on the history
+  //     (normal, overlap, Hertz coefficients, velocities at the contact point, normal force,
+  //     rolling / twisting angular velocities, epsd3 stiffness and damping, the cdt torque).
   //  3. over the batch, in list order, the history-dependent part (tangential spring, rolling,
   //     twisting, bond) and the force scatter.
   // Each contact sees the same arithmetic in the same order as a one-pass loop would: the
-  // results do not depend on the batch size.
+  // results do not depend on the batch size (built without FMA contraction they are the
+  // one-pass kernel's to the bit; docs/performance.md).
   const std::size_t n = p_.size();
   const auto nt = static_cast<std::size_t>(cfg_.threads);
   const double lx = cfg_.width_x, ly = cfg_.width_y, dt = cfg_.timestep;
