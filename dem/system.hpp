@@ -6,6 +6,7 @@
 // contact kernel is a template over the sub-model choices, chosen once per step (no virtual
 // call per contact). OpenMP threads accumulate into private force buffers that are summed in
 // a fixed order: results are deterministic for a given thread count.
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -172,18 +173,27 @@ class System {
         wjx, wjy, wjz;
     std::vector<double> nx, ny, nz, dist, delta, kn, kt, gn, gt, vn, fn, vtx, vty, vtz, wrx, wry,
         wrz, ws, kr, damp_r;
-    [[nodiscard]] std::vector<std::vector<double>*> doubles() {
-      return {&dx, &dy, &dz, &rsum, &r_eff, &m_eff, &i_eff, &ri, &rj, &vrx, &vry, &vrz, &wix, &wiy,
-              &wiz, &wjx, &wjy, &wjz, &nx, &ny, &nz, &dist, &delta, &kn, &kt, &gn, &gt, &vn, &fn,
-              &vtx, &vty, &vtz, &wrx, &wry, &wrz, &ws, &kr, &damp_r};
+    // every double array of the batch (const or not: one list for reserve() and bytes())
+    template <class Self>
+    static auto doubles(Self& s) {
+      return std::array{&s.dx, &s.dy, &s.dz, &s.rsum, &s.r_eff, &s.m_eff, &s.i_eff, &s.ri, &s.rj,
+                        &s.vrx, &s.vry, &s.vrz, &s.wix, &s.wiy, &s.wiz, &s.wjx, &s.wjy, &s.wjz,
+                        &s.nx, &s.ny, &s.nz, &s.dist, &s.delta, &s.kn, &s.kt, &s.gn, &s.gt, &s.vn,
+                        &s.fn, &s.vtx, &s.vty, &s.vtz, &s.wrx, &s.wry, &s.wrz, &s.ws, &s.kr,
+                        &s.damp_r};
     }
     void reserve(std::size_t cap) {
       capacity = cap;
       for (auto* v : {&k, &row, &j, &zero_k}) v->resize(cap);
-      for (auto* v : doubles()) v->resize(cap);
+      for (auto* v : doubles(*this)) v->resize(cap);
       touch.resize(cap);
     }
-    [[nodiscard]] std::size_t bytes() const { return capacity * (4 * 4 + 38 * 8 + 1); }
+    [[nodiscard]] std::size_t bytes() const {  // from the arrays themselves, not a count kept by hand
+      std::size_t b = touch.capacity();
+      for (const auto* v : {&k, &row, &j, &zero_k}) b += v->capacity() * sizeof(std::uint32_t);
+      for (const auto* v : doubles(*this)) b += v->capacity() * sizeof(double);
+      return b;
+    }
   };
   std::vector<PairBatch> batch_;
   // Wall histories: one record per particle for the floor and for the cone.
