@@ -1048,7 +1048,8 @@ void System::deserialize(const std::string& in, std::size_t& pos) {
       throw FileError("checkpoint is corrupted (particle " + std::to_string(i) + ")");
   }
   if (hist_.size() != nbr_j_.size() * static_cast<std::size_t>(model_.stride) ||
-      floor_hist_.size() != p_.size() * static_cast<std::size_t>(model_.wall_stride))
+      floor_hist_.size() != p_.size() * static_cast<std::size_t>(model_.wall_stride) ||
+      cone_hist_.size() != floor_hist_.size())
     throw FileError("checkpoint was written with another contact model (history layout differs)");
   fill_pair_constants();  // derived data, after the checks above (it indexes the list)
 }
