@@ -35,6 +35,7 @@ struct CompareOptions {
 
 int run(const CompareOptions& o) {
   const compare::Study study = compare::load_study(o.study);
+  compare::check_study_files(study);  // before the output folder is created
   if (o.threads < 0)
     throw InputError("--threads = " + std::to_string(o.threads) + " must be >= 0 (0: all cores)");
   const std::filesystem::path out = o.out_dir.empty() ? "compare-" + study.name : o.out_dir;

@@ -171,14 +171,9 @@ int run(const RunOptions& o) {
   // A user study is read (and refused if bad) before anything is written.
   std::optional<compare::Study> user_study;
   if (!o.study.empty()) user_study = compare::load_study(o.study);
-  // Its reference files too: a missing one would stop the run at step 3, after the files of
-  // steps 1-2 were written.
-  if (user_study)
-    for (const auto& c : user_study->cases)
-      for (const auto& f : c.references)
-        if (!std::filesystem::is_regular_file(f))
-          throw FileError("cannot open '" + f.string() + "' (reference of case " + c.name + " in " +
-                          o.study + ")");
+  // Its DEM case and reference files too: a missing one would stop the run at step 3, after the
+  // files of steps 1-2 were written.
+  if (user_study) compare::check_study_files(*user_study);
   std::error_code ec;
   std::filesystem::create_directories(out / "inputs", ec);
   if (ec) throw FileError("cannot create output folder '" + o.out_dir + "': " + ec.message());

@@ -164,4 +164,16 @@ Study load_study(const std::filesystem::path& path) {
   return parse_study(text, path.string(), path.parent_path());
 }
 
+void check_study_files(const Study& study) {
+  const auto need = [&](const std::filesystem::path& f, const StudyCase& c, const char* what) {
+    if (!std::filesystem::is_regular_file(f))
+      throw FileError("cannot open '" + f.string() + "' (" + what + " of case " + c.name + " in " +
+                      study.source.string() + ")");
+  };
+  for (const auto& c : study.cases) {
+    if (c.dem_case) need(*c.dem_case, c, "dem_case");
+    for (const auto& f : c.references) need(f, c, "reference");
+  }
+}
+
 }  // namespace granpen::compare

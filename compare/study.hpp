@@ -49,4 +49,8 @@ Study parse_study(const std::string& text, const std::string& source,
                   const std::filesystem::path& base_dir);
 Study load_study(const std::filesystem::path& path);
 
+/// Refuses a study whose DEM case file or reference force files are missing (FileError naming
+/// the file and its case). Commands call it before they create any output.
+void check_study_files(const Study& study);
+
 }  // namespace granpen::compare

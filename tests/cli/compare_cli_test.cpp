@@ -75,6 +75,29 @@ TEST(CompareCli, MalformedReferenceIsOneLineNamingFileAndLine) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out/report.html"));
 }
 
+// A missing reference or DEM case file is refused before the output folder is created (it used
+// to be created, empty, before the harness found the file missing).
+TEST(CompareCli, MissingInputFilesAreRefusedBeforeTheOutputFolderExists) {
+  const auto dir = scratch_dir("compare_missing_inputs");
+  write_references(dir);
+  std::string study = kStudy;
+  study.replace(study.find("wet.csv"), 7, "gone.csv");
+  std::ofstream(dir / "study.toml") << study;
+  auto r = run_granpen("compare study.toml --out-dir out --quiet", dir);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("gone.csv' (reference of case s30 in study.toml)"));
+  EXPECT_EQ(line_count(r.output), 1u) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  std::ofstream(dir / "dem.toml") << "[study]\nname = \"d\"\n[cases.a]\nmaterial = \"angular\"\n"
+                                     "half_angle = \"30 deg\"\nradius = \"12 mm\"\n"
+                                     "cohesion = [\"0 Pa\"]\ndem_case = \"nowhere.toml\"\n";
+  r = run_granpen("compare dem.toml --out-dir out2", dir);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("nowhere.toml' (dem_case of case a in dem.toml)"));
+  EXPECT_EQ(line_count(r.output), 1u) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out2"));
+}
+
 TEST(CompareCli, BadStudyAndMissingFiles) {
   const auto dir = scratch_dir("compare_bad_study");
   std::ofstream(dir / "study.toml") << "[cases.a]\nmaterial = \"angular\"\nhalf_angle = \"30 deg\"\n"
