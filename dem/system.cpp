@@ -210,7 +210,15 @@ void System::rebuild() {
                        format_number(*zmax_it * 1e3) + " mm, more than " + format_number(kMaxCells) +
                        " neighbour cells of " + format_number(cell * 1e3) +
                        " mm: a grain has left the layer (diverged run or corrupted state)");
-  const auto nz = static_cast<std::size_t>(zcells);
+  // The allocated grid is also bounded by the grain count (2^16 + 32 n cells; a dense layer needs
+  // under n): grains above its top layer are clamped into that layer. The list stays exact:
+  // a grain's neighbours within the cut-off (one cell) lie in its own or the next layer, and
+  // every layer above the top one maps onto it. Only a state with many grains far above the
+  // layer (a corrupted checkpoint, a diverging run) pays for it, with crowded top cells
+  // instead of an allocation of up to 2^26 cells on every rebuild.
+  const double cap_layers =
+      std::floor((65536.0 + 32.0 * static_cast<double>(n)) / static_cast<double>(nx * ny));
+  const auto nz = static_cast<std::size_t>(std::clamp(zcells, 1.0, std::max(cap_layers, 1.0)));
   const std::size_t ncell = nx * ny * nz;
   std::vector<std::uint32_t> cell_of(n);
   auto clampi = [](double v, std::size_t m) {  // clamped as a double: no out-of-range conversion

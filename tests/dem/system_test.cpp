@@ -126,6 +126,32 @@ TEST(System, RestartRoundTripIsBitIdentical) {
   }
 }
 
+// The neighbour grid holds at most 2^16 + 32 n cells: grains above its top layer are clamped
+// into it. A touching pair 10 m above the floor (about 3 000 cell layers; the cap is about 800
+// for four grains) must still be found, with the same contact force as the same pair near the
+// floor, and a grain one layer further up, out of reach, must not touch it.
+TEST(System, GrainsAboveTheCappedGridKeepTheirContacts) {
+  const DemCase c = small_case();
+  const double r = 1.5e-3, m = 3.5e-5, gap = 2.0 * r - 1e-5;  // 10 um overlap
+  Particles p;
+  p.add(1, r, m, {0.010, 0.015, 0.005});
+  p.add(2, r, m, {0.010 + gap, 0.015, 0.005});
+  p.add(3, r, m, {0.010, 0.015, 10.0});
+  p.add(4, r, m, {0.010 + gap, 0.015, 10.0});
+  p.add(5, r, m, {0.020, 0.015, 10.0 + 4.0 * r});
+  System s(system_config(c, 1), material_model(c), p);
+  s.step();
+  EXPECT_EQ(s.pair_count(), 2u);  // the low pair and the high pair, nothing else
+  const auto& q = s.particles();
+  std::map<std::int64_t, std::size_t> at;
+  for (std::size_t i = 0; i < q.size(); ++i) at[q.id[i]] = i;
+  const double f_low = q.fx[at[2]], f_high = q.fx[at[4]];
+  EXPECT_GT(f_low, 0.0);  // repelled in +x
+  EXPECT_NEAR(f_high, f_low, 1e-9 * f_low);
+  EXPECT_NEAR(q.fx[at[3]], -f_high, 1e-9 * f_low);
+  EXPECT_EQ(q.fx[at[5]], 0.0);
+}
+
 TEST(System, DivergenceNamesParticleAndCause) {
   DemCase c = small_case();
   Particles p;
