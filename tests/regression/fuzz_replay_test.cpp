@@ -94,6 +94,14 @@ TEST(FuzzReplay, ResumeSeedsAreAcceptedByTheirCommand) {
   EXPECT_TRUE(r.resumed);
   EXPECT_TRUE(r.interrupted);
   EXPECT_EQ(r.poured, 12u);
+  // The mid-pour seed (interrupted while pouring): fewer grains poured, the pour goes on.
+  fs::copy_file(corpus / "repose_midpour.ckpt", dir / "checkpoint.bin",
+                fs::copy_options::overwrite_existing);
+  const dem::ReposeResult m = dem::repose(dem::load_case(data / "repose_tiny.toml"), ctl, opt);
+  EXPECT_TRUE(m.resumed);
+  EXPECT_TRUE(m.interrupted);
+  EXPECT_GT(m.poured, 0u);
+  EXPECT_LT(m.poured, 12u);
   fs::remove_all(dir);
 }
 
