@@ -366,6 +366,7 @@ const Case kCases[] = {
     {"compare_negative_n", "compare FIX/study_negn.toml", "slipline_n"},
     {"compare_empty_material", "compare FIX/study_material.toml", "empty.toml"},
     {"compare_threads_negative", "compare FIX/study_ok.toml --threads -1", "threads"},
+    {"compare_study_missing_reference", "compare FIX/study_missingref.toml --out-dir c", "no-such.csv"},
 };
 
 std::vector<std::string> listing(const fs::path& dir) {
@@ -399,8 +400,9 @@ TEST_P(BadInput, OneLineNamingTheParameterNonZeroExitNoFile) {
   for (const auto& e : fs::recursive_directory_iterator(dir))
     if (!e.is_directory()) left.push_back(e.path().string());
   EXPECT_TRUE(left.empty()) << "files left behind by " << args << ": " << ::testing::PrintToString(left);
-  if (c.name.rfind("run_", 0) == 0) {  // granpen run: not even its output folder
-    EXPECT_TRUE(fs::is_empty(dir)) << "granpen run left " << ::testing::PrintToString(listing(dir));
+  // granpen run and granpen compare check their whole input first: not even the output folder
+  if (c.name.rfind("run_", 0) == 0 || c.name.rfind("compare_", 0) == 0) {
+    EXPECT_TRUE(fs::is_empty(dir)) << args << " left " << ::testing::PrintToString(listing(dir));
   }
   EXPECT_EQ(listing(fix), fixtures_before) << "the inputs were changed by " << args;
   fs::remove_all(dir);
