@@ -114,7 +114,7 @@ void merge_case(FemOptions& o) {
   take(o.wall_friction, kWallFriction);
   auto take_int = [&](std::optional<long long>& v, const char* key) {
     if (v || !t.has(key)) return;
-    const auto x = t.table()[key].value<long long>();
+    const auto x = t.whole_number(key);
     if (!x) throw InputError(o.case_file + ": " + key + " must be an integer");
     v = *x;
   };

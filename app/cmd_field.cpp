@@ -103,7 +103,7 @@ void merge_case(FieldOptions& o) {
   take(o.wall_friction, kWallFriction);
   take(o.grading, kGrading);
   if (!o.n && t.has("n")) {
-    const auto v = t.table()["n"].value<long long>();
+    const auto v = t.whole_number("n");
     if (!v) throw InputError(o.case_file + ": n must be an integer");
     o.n = *v;
   }

@@ -1,5 +1,7 @@
 #include "core/toml_reader.hpp"
 
+#include <cmath>
+#include <cstdint>
 #include <sstream>
 
 #include "core/atomic_file.hpp"
@@ -95,6 +97,16 @@ std::optional<std::string> TomlReader::optional_string(std::string_view key) con
   auto s = node->value_exact<std::string>();
   if (!s) throw InputError(where(key) + " must be a string");
   return *s;
+}
+
+std::optional<long long> TomlReader::whole_number(std::string_view key) const {
+  const toml::node* node = table_->get(key);
+  if (!node) return std::nullopt;
+  if (auto i = node->value_exact<std::int64_t>()) return static_cast<long long>(*i);
+  const auto d = node->value_exact<double>();
+  constexpr double kMax = 9007199254740992.0;  // 2^53: every whole number below is exact
+  if (!d || !(std::abs(*d) <= kMax) || std::floor(*d) != *d) return std::nullopt;
+  return static_cast<long long>(*d);
 }
 
 std::string TomlReader::string(std::string_view key, std::optional<std::string> fallback) const {

@@ -33,6 +33,10 @@ class TomlReader {
   std::vector<double> quantity_list(const ParamSpec& spec) const;
   std::string string(std::string_view key, std::optional<std::string> fallback = {}) const;
   std::optional<std::string> optional_string(std::string_view key) const;
+  /// The value as a whole number: a TOML integer, or a float that is finite, integral and at
+  /// most 2^53 in magnitude; nullopt if the key is absent or holds anything else. (toml++'s
+  /// value<long long>() converts an out-of-range float such as 1e308 with undefined behaviour.)
+  [[nodiscard]] std::optional<long long> whole_number(std::string_view key) const;
 
   /// Throws InputError for any key of this table that is not in `allowed`.
   void require_known_keys(const std::vector<std::string>& allowed) const;

@@ -78,6 +78,21 @@ TEST(Toml, SyntaxErrorNamesFileAndLine) {
   EXPECT_THROW(TomlReader::from_string(std::string("a = 1\0\x01", 7), "bin.toml"), FileError);
 }
 
+// Whole numbers: integers and integral floats up to 2^53; 1e308, 2.5, inf, nan and strings are
+// not (1e308 through toml++'s value<long long>() was a float-cast overflow).
+TEST(Toml, WholeNumberRefusesOutOfRangeAndFractionalFloats) {
+  const TomlReader t = TomlReader::from_string(
+      "a = 12\nb = 12.0\nc = 1e308\nd = 2.5\ne = inf\nf = nan\ng = \"7\"\nh = -9007199254740992.0\n"
+      "i = 9007199254740994.0\nj = -4\n",
+      "int.toml");
+  EXPECT_EQ(t.whole_number("a"), 12);
+  EXPECT_EQ(t.whole_number("b"), 12);
+  EXPECT_EQ(t.whole_number("h"), -9007199254740992LL);
+  EXPECT_EQ(t.whole_number("j"), -4);
+  for (const char* k : {"c", "d", "e", "f", "g", "i", "missing"})
+    EXPECT_EQ(t.whole_number(k), std::nullopt) << k;
+}
+
 TEST(Csv, RoundTripAndLineNumberedErrors) {
   Table t;
   t.names = {"depth_m", "F_N"};
