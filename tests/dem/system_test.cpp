@@ -129,7 +129,9 @@ TEST(System, RestartRoundTripIsBitIdentical) {
 // The neighbour grid holds at most 2^16 + 32 n cells: grains above its top layer are clamped
 // into it. A touching pair 10 m above the floor (about 3 000 cell layers; the cap is about 800
 // for four grains) must still be found, with the same contact force as the same pair near the
-// floor, and a grain one layer further up, out of reach, must not touch it.
+// floor, and a grain 6 mm further up and 10 mm aside, out of reach, must not touch it. (The cap
+// itself is a speed bound, seen in the fuzzer rate, docs/reliability.md section 3; this test
+// checks that the clamped layer loses no contact.)
 TEST(System, GrainsAboveTheCappedGridKeepTheirContacts) {
   const DemCase c = small_case();
   const double r = 1.5e-3, m = 3.5e-5, gap = 2.0 * r - 1e-5;  // 10 um overlap
