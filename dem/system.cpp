@@ -201,8 +201,8 @@ void System::rebuild() {
   const double zmin = *zmin_it;
   for (std::size_t i = 0; i < n; ++i)
     if (!std::isfinite(p_.x[i] + p_.y[i] + p_.z[i])) diverged(i, "non-finite position");
-  // Cell indices are 32-bit and the grid is allocated: a state whose grains span more cells
-  // than that (a grain far away from the layer) is refused, not allocated.
+  // A state whose grains span more than 2^26 cells (a grain kilometres away from the layer) is
+  // refused with the divergence message; the size of the grid is bounded below.
   const double zcells = std::floor((*zmax_it - zmin) / cell) + 1.0;
   constexpr double kMaxCells = 1u << 26;
   if (!(zcells * static_cast<double>(nx * ny) <= kMaxCells))
@@ -218,7 +218,7 @@ void System::rebuild() {
   // instead of an allocation of up to 2^26 cells on every rebuild.
   const double cap_layers =
       std::floor((65536.0 + 32.0 * static_cast<double>(n)) / static_cast<double>(nx * ny));
-  const auto nz = static_cast<std::size_t>(std::clamp(zcells, 1.0, std::max(cap_layers, 1.0)));
+  const auto nz = static_cast<std::size_t>(std::min(zcells, std::max(cap_layers, 1.0)));
   const std::size_t ncell = nx * ny * nz;
   std::vector<std::uint32_t> cell_of(n);
   auto clampi = [](double v, std::size_t m) {  // clamped as a double: no out-of-range conversion

@@ -3,8 +3,10 @@
 // structure-of-arrays in dem/particles.hpp).
 #include <cmath>
 
-// Everything takes Vec3 by value (three doubles in registers): no address is taken, so a loop
-// of Vec3 arithmetic under `omp simd` keeps its temporaries in vector registers.
+// Everything takes Vec3 by value (three doubles in registers, no address taken). That is not
+// enough for `omp simd`: GCC 12 turns a Vec3 temporary inside a simd loop into a per-lane array
+// and does not vectorise the loop, so the pair kernel's vectorised pass (dem/system.cpp,
+// pair_rows pass 2) is written in scalar components.
 
 namespace granpen::dem {
 

@@ -75,27 +75,32 @@ TEST(CompareCli, MalformedReferenceIsOneLineNamingFileAndLine) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out/report.html"));
 }
 
-// A missing reference or DEM case file is refused before the output folder is created (it used
-// to be created, empty, before the harness found the file missing).
-TEST(CompareCli, MissingInputFilesAreRefusedBeforeTheOutputFolderExists) {
-  const auto dir = scratch_dir("compare_missing_inputs");
+// `granpen COMMAND STUDY` (compare or run) on a study with a missing reference file, then on one
+// with a missing DEM case file: one line naming the file and its case, exit 3, and no output
+// folder at all (both commands check the study's files before they create it).
+void expect_missing_inputs_refused(const std::string& command, const std::string& name) {
+  const auto dir = scratch_dir(name);
   write_references(dir);
   std::string study = kStudy;
   study.replace(study.find("wet.csv"), 7, "gone.csv");
   std::ofstream(dir / "study.toml") << study;
-  auto r = run_granpen("compare study.toml --out-dir out --quiet", dir);
-  EXPECT_EQ(r.exit_code, 3) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("gone.csv' (reference of case s30 in study.toml)"));
-  EXPECT_EQ(line_count(r.output), 1u) << r.output;
-  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
   std::ofstream(dir / "dem.toml") << "[study]\nname = \"d\"\n[cases.a]\nmaterial = \"angular\"\n"
                                      "half_angle = \"30 deg\"\nradius = \"12 mm\"\n"
                                      "cohesion = [\"0 Pa\"]\ndem_case = \"nowhere.toml\"\n";
-  r = run_granpen("compare dem.toml --out-dir out2", dir);
-  EXPECT_EQ(r.exit_code, 3) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("nowhere.toml' (dem_case of case a in dem.toml)"));
-  EXPECT_EQ(line_count(r.output), 1u) << r.output;
-  EXPECT_FALSE(std::filesystem::exists(dir / "out2"));
+  for (const auto& [file, expected] :
+       {std::pair{"study.toml", "gone.csv' (reference of case s30 in study.toml)"},
+        std::pair{"dem.toml", "nowhere.toml' (dem_case of case a in dem.toml)"}}) {
+    const auto r = run_granpen(command + " " + file + " --out-dir out", dir);
+    EXPECT_EQ(r.exit_code, 3) << command << " " << file << "\n" << r.output;
+    EXPECT_THAT(r.output, HasSubstr(expected));
+    EXPECT_EQ(line_count(r.output), 1u) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out")) << command << " " << file;
+  }
+}
+
+// compare used to create its output folder (empty) before the harness found the file missing.
+TEST(CompareCli, MissingInputFilesAreRefusedBeforeTheOutputFolderExists) {
+  expect_missing_inputs_refused("compare", "compare_missing_inputs");
 }
 
 TEST(CompareCli, BadStudyAndMissingFiles) {
@@ -161,19 +166,9 @@ TEST(RunStudyCli, DryStudyGetsTheSelfWeightField) {
   EXPECT_THAT(read_text_file(dir / "out/slipline_field.vtu"), HasSubstr("<VTKFile"));
 }
 
-// A reference file that does not exist is refused before anything is written (it used to stop
-// the run at step 3, leaving the files of steps 1-2).
+// run used to stop at step 3 on a missing reference file, leaving the files of steps 1-2.
 TEST(RunStudyCli, MissingReferenceIsRefusedBeforeAnythingIsWritten) {
-  const auto dir = scratch_dir("run_missing_ref");
-  write_references(dir);
-  std::string study = kStudy;
-  study.replace(study.find("wet.csv"), 7, "gone.csv");
-  std::ofstream(dir / "study.toml") << study;
-  const auto r = run_granpen("run study.toml --out-dir out", dir);
-  EXPECT_EQ(r.exit_code, 3) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("gone.csv' (reference of case s30 in study.toml)"));
-  EXPECT_EQ(r.output.find('\n'), r.output.size() - 1) << r.output;
-  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  expect_missing_inputs_refused("run", "run_missing_ref");
 }
 
 TEST(RunStudyCli, BadStudyIsOneLineAndWritesNothing) {
