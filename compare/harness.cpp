@@ -60,6 +60,15 @@ void write_stamp(const std::filesystem::path& file, const std::string& stamp, do
   write_file_atomic(file, j.dump(1) + "\n");
 }
 
+// A run in progress records the stamp of its inputs in `pending.json` before it starts; a later
+// invocation with the same stamp and a checkpoint in the folder resumes it instead of starting
+// again (the checkpoint's own fingerprint is checked by the DEM reader as well).
+bool resumable(const std::filesystem::path& dir, const std::string& stamp) {
+  std::error_code ec;
+  return read_stamp(dir / "pending.json") == stamp &&
+         std::filesystem::is_regular_file(dir / "checkpoint.bin", ec);
+}
+
 dem::RunControl dem_control(const HarnessControl& ctl, const std::filesystem::path& dir,
                             const std::string& label) {
   std::filesystem::create_directories(dir);
@@ -93,15 +102,23 @@ std::filesystem::path layer_for(const dem::DemCase& dc, const std::string& case_
                std::to_string(dc.pack.seed) + ")");
   dem::DemCase pack_case = dc;
   pack_case.contact.cohesion = 0.0;
+  dem::ResumeOptions resume;
+  if (resumable(dir, stamp)) {
+    resume.resume_dir = dir;
+    say(ctl, "  layer " + key + ": resuming the interrupted packing from its checkpoint");
+  }
   const auto t0 = std::chrono::steady_clock::now();
-  const dem::PackResult r = dem::pack(pack_case, dem_control(ctl, dir, "pack " + key));
+  const dem::RunControl rc = dem_control(ctl, dir, "pack " + key);
+  write_stamp(dir / "pending.json", stamp, 0.0, dc.source.string());
+  const dem::PackResult r = dem::pack(pack_case, rc, resume);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // A stopped pack wrote only its checkpoint: no layer, no stamp (else the next run would
   // take the layer as done).
   if (r.interrupted)
     throw ComputeError("DEM packing of layer " + key + " interrupted on request (checkpoint in " +
-                       dir.string() + "); rerun the study to start it again");
+                       dir.string() + "); rerun the study to continue it");
   write_stamp(dir / "stamp.json", stamp, s, dc.source.string());
+  std::filesystem::remove(dir / "pending.json");
   ++totals.layers_packed;
   say(ctl, "  layer " + key + ": " + std::to_string(r.kept) + " grains, psi = " +
                format_number(r.stats.packing_fraction) + ", " + format_number(s) + " s");
@@ -139,16 +156,25 @@ RunResult dem_run(const StudyCase& c, double cohesion, const HarnessControl& ctl
     ++totals.dem_reused;
     say(ctl, "  " + tag + ": up to date, reused");
   } else {
-    say(ctl, "  " + tag + ": DEM penetration to " + format_number(dc.cone.final_depth() * 1e3) +
-                 " mm");
+    dem::PenetrateOptions popt;
+    if (resumable(dir, stamp)) {
+      popt.resume_dir = dir;
+      say(ctl, "  " + tag + ": resuming the interrupted DEM penetration from its checkpoint");
+    } else {
+      say(ctl, "  " + tag + ": DEM penetration to " + format_number(dc.cone.final_depth() * 1e3) +
+                   " mm");
+    }
     const dem::Layer layer = dem::read_dump(layer_file);
     const auto t0 = std::chrono::steady_clock::now();
-    const dem::PenetrateResult r = dem::penetrate(dc, layer, dem_control(ctl, dir, tag));
+    const dem::RunControl rc = dem_control(ctl, dir, tag);
+    write_stamp(dir / "pending.json", stamp, 0.0, c.dem_case->string());
+    const dem::PenetrateResult r = dem::penetrate(dc, layer, rc, popt);
     rr.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (r.interrupted)
       throw ComputeError("DEM run " + tag + " interrupted on request (checkpoint in " +
-                         dir.string() + "); rerun the study to start it again");
+                         dir.string() + "); rerun the study to continue it");
     write_stamp(dir / "stamp.json", stamp, rr.wall_seconds, c.dem_case->string());
+    std::filesystem::remove(dir / "pending.json");
     ++totals.dem_runs;
   }
   rr.force = penetrated(read_force_csv(csv));
@@ -209,7 +235,8 @@ SliplineCoefficients slipline_coefficients(const wgmalt::Cone& cone, double phi,
 }
 
 CaseResult analyse_case(const StudyCase& spec, std::vector<RunResult> runs, double fraction,
-                        std::optional<SliplineCoefficients> slipline) {
+                        std::optional<SliplineCoefficients> slipline,
+                        std::optional<SliplineCoefficients> slipline_rough) {
   CaseResult cr;
   cr.spec = spec;
   wgmalt::Layer layer;
@@ -219,11 +246,18 @@ CaseResult analyse_case(const StudyCase& spec, std::vector<RunResult> runs, doub
   layer.gravity = kPaperGravity;
   cr.closed = closed_form_inputs(spec.cone, layer);
   cr.slipline = slipline;
-  RatioInputs sl = cr.closed;
-  if (slipline) {
-    sl.K_phi = slipline->K_phi;
-    sl.K_c = slipline->K_c;
-  }
+  cr.slipline_rough = slipline_rough;
+  cr.grain_diameter = spec.grain_diameter;
+  const auto with_net = [&](const std::optional<SliplineCoefficients>& net) {
+    RatioInputs in = cr.closed;
+    if (net) {
+      in.K_phi = net->K_phi;
+      in.K_c = net->K_c;
+    }
+    return in;
+  };
+  const RatioInputs sl = with_net(slipline);
+  const RatioInputs sl_rough = with_net(slipline_rough);
   if (runs.empty() || runs.front().cohesion != 0.0)
     throw InputError("case '" + spec.name + "': the first run must be the dry one (C = 0)");
   RunResult& dry = runs.front();
@@ -231,6 +265,9 @@ CaseResult analyse_case(const StudyCase& spec, std::vector<RunResult> runs, doub
   cr.d_ts = attempt(dry.notes, "D_TS", [&] { return d_ts(dry.force, cr.closed, fraction); });
   if (slipline)
     cr.d_ts_slipline = attempt(dry.notes, "D_TS (slip line)", [&] { return d_ts(dry.force, sl, fraction); });
+  if (slipline_rough)
+    cr.d_ts_slipline_rough = attempt(dry.notes, "D_TS (slip line, mu_og)",
+                                     [&] { return d_ts(dry.force, sl_rough, fraction); });
   dry.fit = attempt(dry.notes, "fit F_dry", [&] { return fit_power_law(dry.force, fraction); });
   for (std::size_t i = 1; i < runs.size(); ++i) {
     RunResult& w = runs[i];
@@ -247,6 +284,9 @@ CaseResult analyse_case(const StudyCase& spec, std::vector<RunResult> runs, doub
       w.d_lb = attempt(w.notes, "D_LB", [&] { return d_lb(*w.f_c, cr.closed, C, fraction); });
       if (slipline)
         w.d_lb_slipline = attempt(w.notes, "D_LB (slip line)", [&] { return d_lb(*w.f_c, sl, C, fraction); });
+      if (slipline_rough)
+        w.d_lb_slipline_rough = attempt(w.notes, "D_LB (slip line, mu_og)",
+                                        [&] { return d_lb(*w.f_c, sl_rough, C, fraction); });
       w.fit_f_c = attempt(w.notes, "fit F_C", [&] { return fit_power_law(*w.f_c, fraction); });
     }
   }
@@ -277,23 +317,29 @@ StudyResult run_study(const Study& study, const HarnessControl& ctl) {
       sl_error = e.what();
       say(ctl, "  slip-line net: " + sl_error);
     }
-    res.cases.push_back(analyse_case(c, std::move(runs), study.window_fraction, sl));
+    // The same net with the cone-grain friction mu_og of the DEM's cone, beside the smooth
+    // one the closed form assumes.
+    std::optional<SliplineCoefficients> sl_rough = sl;
+    std::string sl_rough_error = sl_error;
+    if (c.material.friction_pw != c.wall_friction) {
+      sl_rough.reset();
+      try {
+        sl_rough = slipline_coefficients(c.cone, c.material.friction_angle,
+                                         c.material.friction_pw, study.slipline_n);
+        sl_rough_error.clear();
+      } catch (const ComputeError& e) {
+        sl_rough_error = e.what();
+        say(ctl, "  slip-line net with mu_og = " + format_number(c.material.friction_pw) + ": " +
+                     sl_rough_error);
+      }
+    }
+    StudyCase spec = c;
+    if (c.dem_case) spec.grain_diameter = dem::load_case(*c.dem_case).particles.mean_diameter();
+    res.cases.push_back(analyse_case(spec, std::move(runs), study.window_fraction, sl, sl_rough));
     CaseResult& cr = res.cases.back();
     cr.slipline_error = sl_error;
     cr.rough_wall_friction = c.material.friction_pw;
-    if (c.material.friction_pw == c.wall_friction) {
-      cr.slipline_rough = cr.slipline;
-      cr.slipline_rough_error = sl_error;
-    } else {
-      try {
-        cr.slipline_rough = slipline_coefficients(c.cone, c.material.friction_angle,
-                                                  c.material.friction_pw, study.slipline_n);
-      } catch (const ComputeError& e) {
-        cr.slipline_rough_error = e.what();
-        say(ctl, "  slip-line net with mu_og = " + format_number(c.material.friction_pw) + ": " +
-                     cr.slipline_rough_error);
-      }
-    }
+    cr.slipline_rough_error = sl_rough_error;
   }
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;

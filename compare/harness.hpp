@@ -39,6 +39,7 @@ struct RunResult {
   std::optional<Series> f_c;            // F_wet - F_dry (C > 0)
   std::optional<MeanSd> d_lb;           // Eq. (14), closed form K_c
   std::optional<MeanSd> d_lb_slipline;  // Eq. (14) with the slip-line K_c
+  std::optional<MeanSd> d_lb_slipline_rough;  // Eq. (14) with K_c of the net with mu_og
   std::optional<PowerLawFit> fit_f_c;   // F_C ~ z^n
   std::optional<MeanSd> wet_ratio;      // F_wet / Eq. (11)
   std::vector<std::string> notes;       // statistics that could not be computed, and why
@@ -54,7 +55,10 @@ struct CaseResult {
   double rough_wall_friction = 0.0;
   std::optional<SliplineCoefficients> slipline_rough;
   std::string slipline_rough_error;
-  std::optional<MeanSd> d_malt, d_ts, d_ts_slipline;
+  std::optional<MeanSd> d_malt, d_ts, d_ts_slipline, d_ts_slipline_rough;
+  // Mean grain diameter of the reference [m]: the DEM case's, or the study's grain_diameter
+  // for reference files (absent: the scale R/d is not known and not checked).
+  std::optional<double> grain_diameter;
   std::vector<RunResult> runs;               // in the order of spec.cohesion
 };
 
@@ -77,8 +81,10 @@ struct HarnessControl {
 StudyResult run_study(const Study& study, const HarnessControl& ctl);
 
 /// The statistics of one case from its series (exposed for tests: no IO).
+/// `slipline_rough`: the net with the cone-grain friction mu_og (its ratios are computed too).
 CaseResult analyse_case(const StudyCase& spec, std::vector<RunResult> runs, double window_fraction,
-                        std::optional<SliplineCoefficients> slipline);
+                        std::optional<SliplineCoefficients> slipline,
+                        std::optional<SliplineCoefficients> slipline_rough = std::nullopt);
 
 /// FNV-1a 64-bit hash as 16 hex digits: stamps of DEM inputs (stable across runs and builds).
 std::string stable_hash(std::string_view text);

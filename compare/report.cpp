@@ -1,4 +1,5 @@
 #include "compare/report.hpp"
+#include "compare/verdict.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -179,6 +180,23 @@ std::string cone_title(const CaseResult& c) {
   return "Θ = " + num(deg(c.spec.cone.half_angle), 3) + "°";
 }
 
+// What a reference curve is: DEM, or the file it came from.
+std::string reference_label(const CaseResult& c, const RunResult& run) {
+  if (c.spec.dem_case) return "DEM";
+  std::string f = std::filesystem::path(run.origin).filename().string();
+  for (char& ch : f)
+    if (ch == '\'' || ch == '"' || ch == '_') ch = ' ';  // gnuplot quoting, enhanced-text subscripts
+  return f;
+}
+
+// "set xrange [a:b]" padded around the values (a decade-free linear padding of 8 % each side).
+std::string fitted_xrange(const std::vector<double>& xs) {
+  if (xs.empty()) return "";
+  const auto [lo, hi] = std::minmax_element(xs.begin(), xs.end());
+  const double pad = *hi > *lo ? 0.08 * (*hi - *lo) : std::max(1.0, 0.1 * std::abs(*lo));
+  return "set xrange [" + num(*lo - pad, 6) + ":" + num(*hi + pad, 6) + "]";
+}
+
 std::vector<double> mm(const std::vector<double>& z) {
   std::vector<double> v;
   for (double x : z) v.push_back(1e3 * x);
@@ -202,7 +220,8 @@ Plot force_plot(const StudyResult& r, const std::string& mat, double C, int kind
     if (!s) continue;
     const auto z = model_depths(*s);
     p.add({mm(s->depth), s->force}, "using 1:2 with lines lw 1.5 lc rgb '" + color(i) +
-                                         "' title '" + cone_title(c) + "'");
+                                         "' title '" + reference_label(c, *run) + ", " +
+                                         cone_title(c) + "'");
     std::function<double(double)> f;
     if (kind == 0) f = [&](double x) { return dry_force_eq10(c.closed, x); };
     if (kind == 1) f = [&](double x) { return cohesive_force(c.closed, C, x); };
@@ -220,8 +239,10 @@ Plot force_plot(const StudyResult& r, const std::string& mat, double C, int kind
 // Ratio plots (Figs. 5, 9): mean +- sd against Theta.
 Plot ratio_plot_fig5(const StudyResult& r, const std::filesystem::path& dir) {
   Plot p((dir / "fig5_d_malt_d_ts.svg").string(), "D_{MALT} (open) and D_{TS} (filled) vs Θ",
-         "Θ [deg]", "D", true, false);
-  p.set("set xrange [10:90]\nset format x '%g'\nset xtics (15, 30, 45, 60, 75)");
+         "Θ [deg]", "D", false, false);
+  std::vector<double> all_theta;
+  for (const auto& c : r.cases) all_theta.push_back(deg(c.spec.cone.half_angle));
+  p.set(fitted_xrange(all_theta));
   std::size_t i = 0;
   for (const auto& mat : materials(r)) {
     std::vector<double> th, a, as, b, bs;
@@ -235,7 +256,7 @@ Plot ratio_plot_fig5(const StudyResult& r, const std::filesystem::path& dir) {
     p.add({th2, b, bs}, "using 1:2:3 with yerrorlines pt 7 ps 1.2 lc rgb '" + color(i) + "' title '" + mat + " D_{TS}'");
     ++i;
   }
-  p.add({{10.0, 90.0}, {1.0, 1.0}}, "using 1:2 with lines dt 2 lc rgb 'black' title 'D = 1'");
+  p.add({{0.0, 90.0}, {1.0, 1.0}}, "using 1:2 with lines dt 2 lc rgb 'black' title 'D = 1'");
   return p;
 }
 
@@ -243,7 +264,10 @@ Plot ratio_plot_fig9(const StudyResult& r, const std::string& mat, const std::fi
                      const std::string& stem) {
   Plot p((dir / (stem + ".svg")).string(), "D_{LB} vs Θ, " + mat, "Θ [deg]",
          "D_{LB}", false, false);
-  p.set("set xrange [0:90]\nset xtics 15");
+  std::vector<double> all_theta;
+  for (const auto& c : r.cases)
+    if (c.spec.material.name == mat) all_theta.push_back(deg(c.spec.cone.half_angle));
+  p.set(fitted_xrange(all_theta));
   std::size_t i = 0;
   for (double C : wet_values(r, mat)) {
     std::vector<double> th, m, s;
@@ -341,6 +365,29 @@ std::string coefficient_rows_md(const StudyResult& r) {
   return o.str();
 }
 
+// The conclusion table: one row per comparison, the first thing a report shows.
+std::string verdict_rows_md(const std::vector<Verdict>& v) {
+  std::ostringstream o;
+  o << "| case | comparison | measured | tolerance | verdict | why |\n|---|---|---|---|---|---|\n";
+  for (const auto& x : v) {
+    o << "| " << x.case_name << " | " << x.comparison << " (" << x.quantity << ") | "
+      << (x.computed ? num(x.value) + " +- " + num(x.spread) : std::string("not computed")) << " | "
+      << x.tolerance << " | " << outcome_name(x.outcome) << " | " << x.reason << " |\n";
+  }
+  return o.str();
+}
+
+std::string verdict_intro(const StudyResult& r, const std::vector<Verdict>& v) {
+  const auto& p = r.study.verdict;
+  return verdict_summary(v) + " A ratio agrees when its whole range (mean +- one standard "
+         "deviation along the averaging window) lies within 1 +- " + num(100 * p.ratio_tolerance) +
+         " %, disagrees when the whole range lies outside, and is inconclusive otherwise; an "
+         "exponent likewise within +- " + num(p.exponent_tolerance) + " of the model's (+- its "
+         "standard error). A reference whose cone radius is fewer than " + num(p.min_scale) +
+         " grain diameters is not a continuum: its comparisons are inconclusive. The spread is "
+         "that of one packed layer along its series, not a spread between layers.";
+}
+
 // Minimal Markdown table -> HTML table (the report's tables come from the same text).
 std::string md_table_to_html(const std::string& md) {
   std::istringstream in(md);
@@ -387,6 +434,23 @@ nlohmann::json study_json(const StudyResult& r) {
                 {"input", r.study.source_text}};
   j["cost"] = {{"wall_seconds", r.wall_seconds}, {"dem_seconds_all_runs", dem_seconds(r)}, {"dem_runs", r.dem_runs}, {"dem_reused", r.dem_reused},
                {"layers_packed", r.layers_packed}, {"layers_reused", r.layers_reused}};
+  const auto& p = r.study.verdict;
+  j["verdict_policy"] = {{"ratio_tolerance", p.ratio_tolerance},
+                         {"exponent_tolerance", p.exponent_tolerance},
+                         {"min_scale_R_over_d", p.min_scale}};
+  const auto verdicts = study_verdicts(r);
+  j["verdict_summary"] = verdict_summary(verdicts);
+  j["verdicts"] = nlohmann::json::array();
+  for (const auto& v : verdicts) {
+    nlohmann::json jv{{"case", v.case_name}, {"comparison", v.comparison}, {"quantity", v.quantity},
+                      {"cohesion_Pa", v.cohesion}, {"computed", v.computed},
+                      {"target", v.target}, {"band", {v.lo, v.hi}}, {"tolerance", v.tolerance},
+                      {"spread_kind", v.spread_kind}, {"verdict", outcome_name(v.outcome)},
+                      {"reason", v.reason}};
+    jv["value"] = v.computed ? nlohmann::json(v.value) : nlohmann::json(nullptr);
+    jv["spread"] = v.computed ? nlohmann::json(v.spread) : nlohmann::json(nullptr);
+    j["verdicts"].push_back(jv);
+  }
   j["cases"] = nlohmann::json::array();
   for (const auto& c : r.cases) {
     nlohmann::json jc{{"name", c.spec.name},
@@ -398,7 +462,12 @@ nlohmann::json study_json(const StudyResult& r) {
                       {"closed_form", {{"K_phi", c.closed.K_phi}, {"K_c", c.closed.K_c}, {"f_theta", c.closed.f_theta}}},
                       {"D_MALT", opt_json(c.d_malt)},
                       {"D_TS", opt_json(c.d_ts)},
-                      {"D_TS_slipline", opt_json(c.d_ts_slipline)}};
+                      {"D_TS_slipline", opt_json(c.d_ts_slipline)},
+                      {"D_TS_slipline_mu_og", opt_json(c.d_ts_slipline_rough)}};
+    if (c.grain_diameter) {
+      jc["grain_diameter_m"] = *c.grain_diameter;
+      jc["scale_R_over_d"] = c.spec.cone.radius / *c.grain_diameter;
+    }
     if (c.slipline)
       jc["slipline"] = {{"K_phi", c.slipline->K_phi}, {"K_c", c.slipline->K_c}, {"n", c.slipline->n},
                         {"extent_per_R", c.slipline->extent}, {"stagnant_zone", c.slipline->stagnant_zone},
@@ -419,6 +488,7 @@ nlohmann::json study_json(const StudyResult& r) {
                             {"wall_seconds", run.wall_seconds}, {"rows", run.force.size()},
                             {"fit", fit_json(run.fit)}, {"fit_F_C", fit_json(run.fit_f_c)},
                             {"D_LB", opt_json(run.d_lb)}, {"D_LB_slipline", opt_json(run.d_lb_slipline)},
+                            {"D_LB_slipline_mu_og", opt_json(run.d_lb_slipline_rough)},
                             {"F_wet_over_eq11", opt_json(run.wet_ratio)}, {"notes", run.notes}});
     j["cases"].push_back(jc);
   }
@@ -426,6 +496,7 @@ nlohmann::json study_json(const StudyResult& r) {
 }
 
 std::string markdown_summary(const StudyResult& r) {
+  const auto verdicts = study_verdicts(r);
   std::ostringstream o;
   o << "# Study " << r.study.name << (r.study.title.empty() ? "" : ": " + r.study.title) << "\n\n"
     << "granpen " << kVersion << ", study file `" << r.study.source.string() << "`. Ratios are mean ± "
@@ -434,7 +505,8 @@ std::string markdown_summary(const StudyResult& r) {
     << "over the same rows (± standard error). Wall time of this invocation " << num(r.wall_seconds, 3)
     << " s; DEM cost of all runs (reused included) " << num(dem_seconds(r), 4) << " s; DEM runs "
     << r.dem_runs << " (reused " << r.dem_reused << "), layers packed " << r.layers_packed
-    << " (reused " << r.layers_reused << ").\n\n## Coefficients\n\n"
+    << " (reused " << r.layers_reused << ").\n\n## Conclusion\n\n" << verdict_intro(r, verdicts)
+    << "\n\n" << verdict_rows_md(verdicts) << "\n## Coefficients\n\n"
     << coefficient_rows_md(r)
     << "\nK_phi closed form: Eq. (1) with the reconstructed A(eta, phi) (docs/theory/wg-malt.md); "
        "slip line: N_q of the weightless axisymmetric net of the cone (`granpen field`). The ratios "
@@ -513,6 +585,21 @@ ReportFiles write_reports(const StudyResult& r, const std::filesystem::path& out
   write_file_atomic(files.coefficients_csv, co.str());
   files.json = out_dir / "study.json";
   write_file_atomic(files.json, study_json(r).dump(1) + "\n");
+  const auto verdicts = study_verdicts(r);
+  std::ostringstream vc;
+  vc << "case,quantity,cohesion_Pa,value,spread,band_lo,band_hi,verdict,comparison,reason\n";
+  const auto quoted = [](const std::string& t) {
+    std::string q = "\"";
+    for (char ch : t) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+    return q + "\"";
+  };
+  for (const auto& v : verdicts)
+    vc << v.case_name << "," << quoted(v.quantity) << "," << num(v.cohesion, 8) << ","
+       << (v.computed ? num(v.value, 8) : "") << "," << (v.computed ? num(v.spread, 8) : "") << ","
+       << num(v.lo, 8) << "," << num(v.hi, 8) << "," << outcome_name(v.outcome) << ","
+       << quoted(v.comparison) << "," << quoted(v.reason) << "\n";
+  files.verdicts_csv = out_dir / "verdicts.csv";
+  write_file_atomic(files.verdicts_csv, vc.str());
   const std::string md = markdown_summary(r);
   files.markdown = out_dir / "summary.md";
   write_file_atomic(files.markdown, md);
@@ -527,7 +614,7 @@ ReportFiles write_reports(const StudyResult& r, const std::filesystem::path& out
   };
   for (const auto& mat : materials(r))
     draw(force_plot(r, mat, 0.0, 0, pdir, "fig4_" + mat),
-         "Fig. 4 analogue: F_dry vs z_p (" + mat + "), reference (solid), Eq. (10) (dashed), MALT Eq. (1) (dotted).");
+         "Fig. 4 analogue: F_dry vs z_p (" + mat + "), reference: DEM or the named file (solid), Eq. (10) (dashed), MALT Eq. (1) (dotted).");
   draw(ratio_plot_fig5(r, pdir), "Fig. 5 analogue: D_MALT (Eq. 7) and D_TS (Eq. 9) vs Theta, error bars one standard deviation.");
   for (const auto& mat : materials(r)) {
     const auto wets = wet_values(r, mat);
@@ -559,6 +646,8 @@ ReportFiles write_reports(const StudyResult& r, const std::filesystem::path& out
     << num(r.wall_seconds, 3) << " s &middot; DEM cost of all runs " << num(dem_seconds(r), 4)
     << " s &middot; DEM runs " << r.dem_runs << " (reused " << r.dem_reused
     << ") &middot; ratios over the last " << num(100 * r.study.window_fraction) << " % of each series.</p>\n"
+    << "<h2>Conclusion</h2>\n<p>" << html_escape(verdict_intro(r, verdicts)) << "</p>\n"
+    << md_table_to_html(verdict_rows_md(verdicts))
     << "<h2>Coefficients</h2>\n" << md_table_to_html(coefficient_rows_md(r)) << "<h2>Figures</h2>\n";
   if (!opt.plots) h << "<p>Plots were switched off for this report.</p>\n";
   for (const auto& [caption, svg] : figures)

@@ -18,7 +18,7 @@ struct ReportOptions {
 };
 
 struct ReportFiles {
-  std::filesystem::path html, markdown, json, results_csv, coefficients_csv;
+  std::filesystem::path html, markdown, json, results_csv, coefficients_csv, verdicts_csv;
   std::vector<std::filesystem::path> plots;  // SVG files
 };
 

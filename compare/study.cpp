@@ -43,6 +43,22 @@ const ParamSpec kForceSign{"force_sign", "force sign", Dimension::kDimensionless
 const ParamSpec kDepthOffset{"depth_offset", "depth offset", Dimension::kLength, "mm",
                              Range{}, 0.0, "added to every reference depth"};
 
+const ParamSpec kRatioTolerance{"ratio_tolerance", "ratio tolerance", Dimension::kDimensionless, "",
+                                Range::open(0.0, 1.0), VerdictPolicy{}.ratio_tolerance,
+                                "a ratio agrees when its spread lies within 1 +- this"};
+const ParamSpec kExponentTolerance{"exponent_tolerance", "exponent tolerance",
+                                   Dimension::kDimensionless, "", Range::open(0.0, 3.0),
+                                   VerdictPolicy{}.exponent_tolerance,
+                                   "an exponent agrees when its spread lies within the model's +- this"};
+const ParamSpec kMinScale{"min_scale", "smallest continuum scale R/d", Dimension::kDimensionless, "",
+                          Range::non_negative(), VerdictPolicy{}.min_scale,
+                          "DEM references with fewer grain diameters across the cone radius are "
+                          "inconclusive (paper: R/d = 14-21)"};
+const ParamSpec kGrainDiameter{"grain_diameter", "mean grain diameter d", Dimension::kLength, "mm",
+                               Range::positive(), std::nullopt,
+                               "grain size of reference files, for the R/d check (DEM cases: "
+                               "from the DEM case)"};
+
 std::vector<std::string> keys(const std::vector<ParamSpec>& specs,
                               std::initializer_list<std::string> extra) {
   std::vector<std::string> k(extra);
@@ -93,6 +109,7 @@ StudyCase parse_case(const TomlReader& r, const std::string& name,
   c.wall_friction = r.quantity(kWallFriction);
   c.stop_depth = r.optional_quantity(kStopDepth);
   c.packing_fraction = r.optional_quantity(kPacking);
+  c.grain_diameter = r.optional_quantity(kGrainDiameter);
   if (auto d = r.optional_string("dem_case")) c.dem_case = resolve(base_dir, *d);
   for (const auto& f : string_list(r, "reference", where)) c.references.push_back(resolve(base_dir, f));
   if (c.dem_case && !c.references.empty())
@@ -116,13 +133,15 @@ StudyCase parse_case(const TomlReader& r, const std::string& name,
 }  // namespace
 
 const std::vector<ParamSpec>& study_schema() {
-  static const std::vector<ParamSpec> s{kWindow, kSliplineN};
+  static const std::vector<ParamSpec> s{kWindow, kSliplineN, kRatioTolerance, kExponentTolerance,
+                                        kMinScale};
   return s;
 }
 
 const std::vector<ParamSpec>& case_schema() {
   static const std::vector<ParamSpec> s{kHalfAngle, kRadius,  kCohesion,  kWallFriction,
-                                        kStopDepth, kPacking, kForceSign, kDepthOffset};
+                                        kStopDepth, kPacking, kForceSign, kDepthOffset,
+                                        kGrainDiameter};
   return s;
 }
 
@@ -143,6 +162,9 @@ Study parse_study(const std::string& text, const std::string& source,
     const double n = s.quantity(kSliplineN);
     if (n != std::floor(n)) throw InputError(source + ": study.slipline_n must be an integer");
     st.slipline_n = static_cast<std::size_t>(n);
+    st.verdict.ratio_tolerance = s.quantity(kRatioTolerance);
+    st.verdict.exponent_tolerance = s.quantity(kExponentTolerance);
+    st.verdict.min_scale = s.quantity(kMinScale);
   } else {
     st.slipline_n = static_cast<std::size_t>(kDefaultSliplineN);
   }

@@ -16,6 +16,19 @@
 
 namespace granpen::compare {
 
+/// How a report judges a comparison (docs/harness.md, "Verdicts"). A ratio agrees when its
+/// whole spread lies within `ratio_tolerance` of 1, disagrees when its whole spread lies
+/// outside, and is inconclusive otherwise; an exponent likewise within `exponent_tolerance` of
+/// the model's. A DEM reference whose cone radius is fewer than `min_scale` grain diameters is
+/// not taken as a continuum: its comparisons are inconclusive whatever their values.
+struct VerdictPolicy {
+  double ratio_tolerance = 0.25;
+  double exponent_tolerance = 0.3;
+  // The smallest R/d of the paper's DEM runs (R = 28.6-42.9 mm, d = 2 mm: 14-21), section 2.3
+  // of Iikawa & Katsuragi (2024).
+  double min_scale = 14.0;
+};
+
 struct StudyCase {
   std::string name;
   Material material;
@@ -27,6 +40,7 @@ struct StudyCase {
   double wall_friction = 0.0;       // tan(delta) on the cone face for the slip-line net
   std::optional<double> stop_depth; // DEM stop depth [m]; default: full burial
   std::optional<double> packing_fraction;  // psi of the model; default: the material's
+  std::optional<double> grain_diameter;    // mean grain diameter of reference files [m]
 };
 
 struct Study {
@@ -36,6 +50,7 @@ struct Study {
   std::string source_text;          // the study file as read (copied into the report)
   double window_fraction = kPaperWindowFraction;
   std::size_t slipline_n = 0;       // refinement of the slip-line nets
+  VerdictPolicy verdict;
   std::vector<StudyCase> cases;
 };
 

@@ -1,6 +1,8 @@
 // The harness driving the DEM engine: one packed layer shared by the dry and wet runs of every
 // cone, finished runs reused when their inputs are unchanged, rerun when they change.
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -22,6 +24,16 @@ std::string study_text(const std::string& wet_cohesion) {
          "[cases.t60]\nmaterial = \"spherical\"\nhalf_angle = \"60 deg\"\nradius = \"5 mm\"\n"
          "cohesion = [\"0 Pa\", \"" + wet_cohesion + "\"]\ndem_case = \"" + kTinyCase.string() + "\"\n"
          "stop_depth = \"2 mm\"\n";
+}
+
+// One dry Theta = 30 deg case of the tiny layer, stopped at `stop_depth`.
+Study dry_study(const std::string& name, const std::string& stop_depth,
+                const std::filesystem::path& dir) {
+  const std::string text = "[study]\nname = \"" + name + "\"\nslipline_n = 20\n"
+                           "[cases.t30]\nmaterial = \"spherical\"\nhalf_angle = \"30 deg\"\n"
+                           "radius = \"5 mm\"\ncohesion = [\"0 Pa\"]\ndem_case = \"" +
+                           kTinyCase.string() + "\"\nstop_depth = \"" + stop_depth + "\"\n";
+  return parse_study(text, name + ".toml", dir);
 }
 
 TEST(DemStudy, SharesTheLayerAndReusesFinishedRuns) {
@@ -64,15 +76,11 @@ TEST(DemStudy, SharesTheLayerAndReusesFinishedRuns) {
 }
 
 // A stop request during the packing leaves only the pack's checkpoint: the study stops with an
-// error and the next run packs the layer again instead of taking it as done.
+// error and the next run continues the packing instead of taking the layer as done.
 TEST(DemStudy, InterruptedPackingIsNotTakenAsALayer) {
   const auto dir = std::filesystem::temp_directory_path() / "granpen_compare_dem_stopped_pack";
   std::filesystem::remove_all(dir);
-  const std::string text = "[study]\nname = \"stop\"\nslipline_n = 20\n"
-                           "[cases.t30]\nmaterial = \"spherical\"\nhalf_angle = \"30 deg\"\n"
-                           "radius = \"5 mm\"\ncohesion = [\"0 Pa\"]\ndem_case = \"" +
-                           kTinyCase.string() + "\"\nstop_depth = \"1 mm\"\n";
-  const Study s = parse_study(text, "stop.toml", dir);
+  const Study s = dry_study("stop", "1 mm", dir);
   HarnessControl ctl;
   ctl.out_dir = dir;
   ctl.threads = 1;
@@ -84,6 +92,45 @@ TEST(DemStudy, InterruptedPackingIsNotTakenAsALayer) {
   EXPECT_EQ(r.layers_reused, 0u);
   EXPECT_EQ(r.dem_runs, 1u);
   std::filesystem::remove_all(dir);
+}
+
+// A study stopped during a DEM penetration continues it from its checkpoint when run again,
+// and ends with the series of an uninterrupted run.
+TEST(DemStudy, InterruptedPenetrationResumesWhereItStopped) {
+  const auto base = std::filesystem::temp_directory_path() / "granpen_compare_dem_resume";
+  std::filesystem::remove_all(base);
+  const Study s = dry_study("resume", "2 mm", base);
+  HarnessControl ref;
+  ref.out_dir = base / "reference";
+  ref.threads = 1;
+  const StudyResult whole = run_study(s, ref);
+
+  HarnessControl ctl;
+  ctl.out_dir = base / "stopped";
+  ctl.threads = 1;
+  std::vector<std::string> lines;
+  bool penetrating = false;
+  int polls = 0;
+  ctl.message = [&](const std::string& l) {
+    lines.push_back(l);
+    if (l.find("DEM penetration") != std::string::npos) penetrating = true;
+  };
+  ctl.stop_requested = [&] { return penetrating && ++polls > 200; };
+  EXPECT_THROW(run_study(s, ctl), ComputeError);
+  ASSERT_TRUE(std::filesystem::exists(ctl.out_dir / "dem/runs/t30_C0/checkpoint.bin"));
+  ctl.stop_requested = nullptr;
+  lines.clear();
+  const StudyResult resumed = run_study(s, ctl);
+  bool said = false;
+  for (const auto& l : lines) said = said || l.find("resuming the interrupted DEM penetration") != std::string::npos;
+  EXPECT_TRUE(said);
+  EXPECT_EQ(resumed.layers_reused, 1u);
+  EXPECT_EQ(resumed.dem_runs, 1u);
+  ASSERT_EQ(resumed.cases.size(), 1u);
+  EXPECT_EQ(resumed.cases[0].runs[0].force.depth, whole.cases[0].runs[0].force.depth);
+  EXPECT_EQ(resumed.cases[0].runs[0].force.force, whole.cases[0].runs[0].force.force);
+  EXPECT_FALSE(std::filesystem::exists(ctl.out_dir / "dem/runs/t30_C0/pending.json"));
+  std::filesystem::remove_all(base);
 }
 
 TEST(DemStudy, MaterialMismatchIsAnInputError) {
