@@ -6,8 +6,8 @@
 # FUZZ_MAX_TIME=SECONDS also stops each target after that long (libFuzzer -max_total_time; the
 # line then shows the executions actually run). FUZZ_TIMEOUT=SECONDS (default 10) is the limit
 # above which one input counts as a hang; it is wall time, so raise it where the fuzzer may be
-# paused (SIGSTOP) by someone else's timing runs. Not run in CI (docs/reliability.md records the
-# counts).
+# paused (SIGSTOP) by someone else's timing runs. Not run in CI (docs/reliability.md describes the targets
+# and their findings).
 set -uo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 build=${1:-build-fuzz}

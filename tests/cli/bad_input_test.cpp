@@ -1,4 +1,4 @@
-// The bad-input matrix of issue 7 (docs/reliability.md has it as a table): for `granpen model`,
+// The bad-input matrix (docs/reliability.md lists what it covers): for `granpen model`,
 // `invert`, `field`, `dem`, `dem export-liggghts`, `fields` and `compare`, every case below (a
 // value out of its range, a unit like "28.6 parsecs", an unknown key, an empty file, binary
 // garbage, 1e308, NaN / inf, a negative count) must give

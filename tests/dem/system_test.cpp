@@ -130,7 +130,7 @@ TEST(System, RestartRoundTripIsBitIdentical) {
 // into it. A touching pair 10 m above the floor (about 3 000 cell layers; the cap is about 800
 // for four grains) must still be found, with the same contact force as the same pair near the
 // floor, and a grain 6 mm further up and 10 mm aside, out of reach, must not touch it. (The cap
-// itself is a speed bound, seen in the fuzzer rate, docs/reliability.md section 3; this test
+// itself is a speed bound, seen in the fuzzer rate, docs/reliability.md; this test
 // checks that the clamped layer loses no contact.)
 TEST(System, GrainsAboveTheCappedGridKeepTheirContacts) {
   const DemCase c = small_case();
