@@ -28,9 +28,9 @@ std::string scale_problem(const CaseResult& c, const VerdictPolicy& p) {
   if (!c.grain_diameter || !(*c.grain_diameter > 0.0)) return {};
   const double scale = c.spec.cone.radius / *c.grain_diameter;
   if (scale >= p.min_scale) return {};
-  return "the cone radius is only " + num(scale) + " grain diameters (R/d = " + num(scale) +
-         ", below " + num(p.min_scale) + "): the force is carried by a few grain contacts, not "
-         "by a continuum, so this comparison cannot confirm or refute the continuum answer";
+  const std::string rd = format_number(std::round(scale * 100.0) / 100.0);
+  return "the cone radius is only " + rd + " grain diameters (R/d = " + rd + ", below " +
+         num(p.min_scale) + "): a few grain contacts carry the force, not a continuum";
 }
 
 struct Builder {
@@ -119,14 +119,14 @@ struct Builder {
     const Outcome by_value = judge(v.value, v.spread, v.lo, v.hi);
     const std::string spread = band_text(v.value - v.spread, v.value + v.spread);
     const std::string band = band_text(v.lo, v.hi);
-    const std::string alone = " (the values alone would " + std::string(outcome_name(by_value)) + ")";
-    const std::string scale = scale_problem(c, policy);
-    if (!scale.empty()) {
+    std::string blockers = scale_problem(c, policy);
+    if (!uncertified.empty()) blockers += (blockers.empty() ? "" : "; ") + uncertified;
+    if (!blockers.empty()) {
       v.outcome = Outcome::kInconclusive;
-      v.reason = scale + alone;
-    } else if (!uncertified.empty()) {
-      v.outcome = Outcome::kInconclusive;
-      v.reason = uncertified + alone;
+      v.reason = blockers + " (the values alone would " +
+                 (by_value == Outcome::kInconclusive ? std::string("be inconclusive")
+                                                     : std::string(outcome_name(by_value))) +
+                 ")";
     } else {
       v.outcome = by_value;
       switch (by_value) {

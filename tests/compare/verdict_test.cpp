@@ -173,6 +173,16 @@ TEST(Verdict, ReportsOpenWithTheConclusion) {
   EXPECT_LT(conclusion, md.find("## Coefficients"));
   EXPECT_THAT(md, HasSubstr("| ang45 | reference dry force vs WG-MALT, Eq. (10) (D_TS) | 2 +- "));
   EXPECT_THAT(md, HasSubstr("| 1 +- 25 % | inconclusive | the cone radius is only 4.29 grain diameters"));
+  // A folded net on top of the scale: both reasons are given.
+  SliplineCoefficients folded;
+  folded.K_phi = s.in.K_phi;
+  folded.K_c = s.in.K_c;
+  folded.note = "net folded";
+  const auto v = study_verdicts(study_of(s, 1.2, 0.1, 10e-3, folded));
+  EXPECT_THAT(find(v, "D_TS (slip line)").reason,
+              HasSubstr("below 14): a few grain contacts carry the force, not a continuum; the "
+                        "slip-line net is not certified: net folded (the values alone would be "
+                        "inconclusive)"));
   const auto j = study_json(r);
   ASSERT_TRUE(j["verdicts"].is_array());
   EXPECT_EQ(j["verdicts"][0]["quantity"], "D_TS");
