@@ -91,7 +91,8 @@ std::filesystem::path layer_for(const dem::DemCase& dc, const std::string& case_
                                 const HarnessControl& ctl, StudyResult& totals) {
   const std::string key = dc.name + "_seed" + std::to_string(dc.pack.seed);
   const auto dir = ctl.out_dir / "dem" / "layers" / key;
-  const std::string stamp = stable_hash(std::string(kVersion) + "\npack\n" + case_text);
+  const std::string stamp = stable_hash(std::string(kVersion) + "\npack\n" + case_text +
+                                        "\nseed " + std::to_string(dc.pack.seed));
   const auto dump = dir / "layer.dump";
   if (read_stamp(dir / "stamp.json") == stamp && std::filesystem::exists(dump)) {
     ++totals.layers_reused;
@@ -125,10 +126,12 @@ std::filesystem::path layer_for(const dem::DemCase& dc, const std::string& case_
   return r.layer_file;
 }
 
-RunResult dem_run(const StudyCase& c, double cohesion, const HarnessControl& ctl,
-                  StudyResult& totals) {
+// One DEM run of a case at one C, on the layer packed with `seed` (absent: the case's own).
+RunResult dem_run(const StudyCase& c, double cohesion, std::optional<std::uint64_t> seed,
+                  const HarnessControl& ctl, StudyResult& totals) {
   const std::string case_text = read_text_file(*c.dem_case);
   dem::DemCase dc = dem::load_case(*c.dem_case);
+  if (seed) dc.pack.seed = *seed;
   if (dc.material.name != c.material.name)
     throw InputError("case '" + c.name + "': material '" + c.material.name +
                      "' differs from the DEM case's '" + dc.material.name + "' (" +
@@ -138,7 +141,8 @@ RunResult dem_run(const StudyCase& c, double cohesion, const HarnessControl& ctl
   dc.cone.radius = c.cone.radius;
   if (c.stop_depth) dc.cone.stop_depth = c.stop_depth;
   dc.contact.cohesion = cohesion;
-  const std::string tag = c.name + "_" + cohesion_tag(cohesion);
+  const std::string tag =
+      c.name + "_" + cohesion_tag(cohesion) + (seed ? "_seed" + std::to_string(*seed) : std::string());
   const auto dir = ctl.out_dir / "dem" / "runs" / tag;
   std::ostringstream inputs;
   inputs.precision(17);
@@ -305,9 +309,17 @@ StudyResult run_study(const Study& study, const HarnessControl& ctl) {
                  c.name + " (" + c.material.name + ", Theta = " +
                  format_number(c.cone.half_angle / kDegree) + " deg, R = " +
                  format_number(c.cone.radius * 1e3) + " mm)");
-    std::vector<RunResult> runs;
-    for (std::size_t i = 0; i < c.cohesion.size(); ++i)
-      runs.push_back(c.dem_case ? dem_run(c, c.cohesion[i], ctl, res) : file_run(c, i));
+    // One set of runs per packed layer: the case's own seed, or each of the study's seeds.
+    std::vector<std::optional<std::uint64_t>> seeds;
+    for (auto sd : c.seeds) seeds.emplace_back(sd);
+    if (seeds.empty()) seeds.emplace_back(std::nullopt);
+    std::vector<std::vector<RunResult>> layer_runs;
+    for (const auto& seed : seeds) {
+      std::vector<RunResult> runs;
+      for (std::size_t i = 0; i < c.cohesion.size(); ++i)
+        runs.push_back(c.dem_case ? dem_run(c, c.cohesion[i], seed, ctl, res) : file_run(c, i));
+      layer_runs.push_back(std::move(runs));
+    }
     std::optional<SliplineCoefficients> sl;
     std::string sl_error;
     try {
@@ -335,11 +347,18 @@ StudyResult run_study(const Study& study, const HarnessControl& ctl) {
     }
     StudyCase spec = c;
     if (c.dem_case) spec.grain_diameter = dem::load_case(*c.dem_case).particles.mean_diameter();
-    res.cases.push_back(analyse_case(spec, std::move(runs), study.window_fraction, sl, sl_rough));
-    CaseResult& cr = res.cases.back();
-    cr.slipline_error = sl_error;
-    cr.rough_wall_friction = c.material.friction_pw;
-    cr.slipline_rough_error = sl_rough_error;
+    const auto analysed = [&](std::vector<RunResult> runs) {
+      CaseResult cr = analyse_case(spec, std::move(runs), study.window_fraction, sl, sl_rough);
+      cr.slipline_error = sl_error;
+      cr.rough_wall_friction = c.material.friction_pw;
+      cr.slipline_rough_error = sl_rough_error;
+      return cr;
+    };
+    CaseResult cr = analysed(std::move(layer_runs.front()));
+    for (std::size_t i = 1; i < layer_runs.size(); ++i)
+      cr.other_layers.push_back(analysed(std::move(layer_runs[i])));
+    cr.seeds = c.seeds;
+    res.cases.push_back(std::move(cr));
   }
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;

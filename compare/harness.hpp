@@ -60,6 +60,10 @@ struct CaseResult {
   // for reference files (absent: the scale R/d is not known and not checked).
   std::optional<double> grain_diameter;
   std::vector<RunResult> runs;               // in the order of spec.cohesion
+  // With several packing seeds: the runs above are on the first seed's layer; the same case
+  // on each further layer, in the order of `seeds`.
+  std::vector<std::uint64_t> seeds;
+  std::vector<CaseResult> other_layers;
 };
 
 struct StudyResult {

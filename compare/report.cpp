@@ -377,6 +377,25 @@ std::string verdict_rows_md(const std::vector<Verdict>& v) {
   return o.str();
 }
 
+// The layers of a case packed with several seeds: each quantity on each layer, then the mean and
+// the spread between layers that the verdict uses.
+std::string layer_rows_md(const CaseResult& c, const std::vector<Verdict>& v) {
+  if (c.other_layers.empty()) return {};
+  std::ostringstream o;
+  o << "| quantity |";
+  for (auto seed : c.seeds) o << " seed " << seed << " |";
+  o << " mean +- sd between layers |\n|---|";
+  for (std::size_t i = 0; i < c.seeds.size(); ++i) o << "---|";
+  o << "---|\n";
+  for (const auto& x : v) {
+    if (x.case_name != c.spec.name || x.per_layer.empty()) continue;
+    o << "| " << x.quantity << (x.cohesion > 0 ? " (C = " + num(x.cohesion) + " Pa)" : "") << " |";
+    for (double y : x.per_layer) o << " " << (std::isfinite(y) ? num(y) : std::string("-")) << " |";
+    o << " " << (x.computed ? num(x.value) + " +- " + num(x.spread) : std::string("-")) << " |\n";
+  }
+  return o.str();
+}
+
 std::string verdict_intro(const StudyResult& r, const std::vector<Verdict>& v) {
   const auto& p = r.study.verdict;
   return verdict_summary(v) + " A ratio agrees when its whole range (mean +- one standard "
@@ -449,6 +468,11 @@ nlohmann::json study_json(const StudyResult& r) {
                       {"reason", v.reason}};
     jv["value"] = v.computed ? nlohmann::json(v.value) : nlohmann::json(nullptr);
     jv["spread"] = v.computed ? nlohmann::json(v.spread) : nlohmann::json(nullptr);
+    if (!v.per_layer.empty()) {
+      nlohmann::json pl = nlohmann::json::array();
+      for (double y : v.per_layer) pl.push_back(std::isfinite(y) ? nlohmann::json(y) : nlohmann::json(nullptr));
+      jv["per_layer"] = pl;
+    }
     j["verdicts"].push_back(jv);
   }
   j["cases"] = nlohmann::json::array();
@@ -464,6 +488,7 @@ nlohmann::json study_json(const StudyResult& r) {
                       {"D_TS", opt_json(c.d_ts)},
                       {"D_TS_slipline", opt_json(c.d_ts_slipline)},
                       {"D_TS_slipline_mu_og", opt_json(c.d_ts_slipline_rough)}};
+    if (!c.seeds.empty()) jc["seeds"] = c.seeds;
     if (c.grain_diameter) {
       jc["grain_diameter_m"] = *c.grain_diameter;
       jc["scale_R_over_d"] = c.spec.cone.radius / *c.grain_diameter;
@@ -522,6 +547,9 @@ std::string markdown_summary(const StudyResult& r) {
       for (const auto& n : run.notes) o << "\n- C = " << num(run.cohesion) << " Pa: " << n;
     if (!c.slipline_error.empty()) o << "\n- slip line: " << c.slipline_error;
     o << "\n";
+    if (!c.other_layers.empty())
+      o << "\nThe table above is the layer of seed " << c.seeds.front() << "; each of the "
+        << c.seeds.size() << " independently packed layers:\n\n" << layer_rows_md(c, verdicts);
   }
   o << "\n## Citations\n\n";
   for (auto k : report_citations(r)) o << "- " << citation(k).short_form << " [" << k << "]\n";
@@ -660,6 +688,9 @@ ReportFiles write_reports(const StudyResult& r, const std::filesystem::path& out
       << " mm</h3>\n" << md_table_to_html(std::string(kCaseHeader) + case_rows_md(c));
     for (const auto& run : c.runs)
       for (const auto& n : run.notes) h << "<p>C = " << num(run.cohesion) << " Pa: " << html_escape(n) << "</p>\n";
+    if (!c.other_layers.empty())
+      h << "<p>The table above is the layer of seed " << c.seeds.front() << "; each of the "
+        << c.seeds.size() << " independently packed layers:</p>\n" << md_table_to_html(layer_rows_md(c, verdicts));
   }
   h << "<h2>Inputs</h2>\n<pre>" << html_escape(r.study.source_text) << "</pre>\n<h2>Citations</h2>\n<ul>\n";
   for (auto k : report_citations(r)) h << "<li>" << html_escape(std::string(citation(k).short_form)) << " [" << k << "]</li>\n";

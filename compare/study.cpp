@@ -59,6 +59,10 @@ const ParamSpec kGrainDiameter{"grain_diameter", "mean grain diameter d", Dimens
                                "grain size of reference files, for the R/d check (DEM cases: "
                                "from the DEM case)"};
 
+const ParamSpec kSeeds{"seeds", "packing seeds", Dimension::kDimensionless, "",
+                       Range::closed(0.0, 9007199254740992.0), std::nullopt,
+                       "DEM cases: one packed layer per seed, ratios averaged over them"};
+
 std::vector<std::string> keys(const std::vector<ParamSpec>& specs,
                               std::initializer_list<std::string> extra) {
   std::vector<std::string> k(extra);
@@ -111,6 +115,17 @@ StudyCase parse_case(const TomlReader& r, const std::string& name,
   c.packing_fraction = r.optional_quantity(kPacking);
   c.grain_diameter = r.optional_quantity(kGrainDiameter);
   if (auto d = r.optional_string("dem_case")) c.dem_case = resolve(base_dir, *d);
+  if (r.has("seeds")) {
+    if (!c.dem_case) throw InputError(where + ": seeds need dem_case (reference files have no packing)");
+    for (double v : r.quantity_list(kSeeds)) {
+      if (v != std::floor(v))
+        throw InputError(where + ": seeds must be whole numbers, not " + format_number(v));
+      const auto seed = static_cast<std::uint64_t>(v);
+      if (std::find(c.seeds.begin(), c.seeds.end(), seed) != c.seeds.end())
+        throw InputError(where + ": seed " + std::to_string(seed) + " is listed twice");
+      c.seeds.push_back(seed);
+    }
+  }
   for (const auto& f : string_list(r, "reference", where)) c.references.push_back(resolve(base_dir, f));
   if (c.dem_case && !c.references.empty())
     throw InputError(where + ": give either dem_case or reference files, not both");
@@ -141,7 +156,7 @@ const std::vector<ParamSpec>& study_schema() {
 const std::vector<ParamSpec>& case_schema() {
   static const std::vector<ParamSpec> s{kHalfAngle, kRadius,  kCohesion,  kWallFriction,
                                         kStopDepth, kPacking, kForceSign, kDepthOffset,
-                                        kGrainDiameter};
+                                        kGrainDiameter, kSeeds};
   return s;
 }
 

@@ -41,6 +41,9 @@ struct StudyCase {
   std::optional<double> stop_depth; // DEM stop depth [m]; default: full burial
   std::optional<double> packing_fraction;  // psi of the model; default: the material's
   std::optional<double> grain_diameter;    // mean grain diameter of reference files [m]
+  // DEM cases: one independently packed layer per seed (empty: the DEM case's own seed). The
+  // ratios of the verdicts are then averaged over the layers, with their spread between them.
+  std::vector<std::uint64_t> seeds;
 };
 
 struct Study {

@@ -33,42 +33,91 @@ std::string scale_problem(const CaseResult& c, const VerdictPolicy& p) {
          num(p.min_scale) + "): a few grain contacts carry the force, not a continuum";
 }
 
+// A row before its verdict: the measured value with what it is compared with, and what (if
+// anything) keeps it from deciding: the scale, an uncertified net.
+struct Row {
+  Verdict v;
+  std::string blockers;
+};
+
+// The verdict of a row from its value, spread, band and blockers.
+void finalize(Row& row, bool grain_known) {
+  Verdict& v = row.v;
+  if (!v.computed) {
+    v.outcome = Outcome::kInconclusive;
+    return;  // the reason is set where the statistic was missing
+  }
+  const Outcome by_value = judge(v.value, v.spread, v.lo, v.hi);
+  const std::string spread = band_text(v.value - v.spread, v.value + v.spread);
+  const std::string band = band_text(v.lo, v.hi);
+  if (!row.blockers.empty()) {
+    v.outcome = Outcome::kInconclusive;
+    v.reason = row.blockers + " (the values alone would " +
+               (by_value == Outcome::kInconclusive ? std::string("be inconclusive")
+                                                   : std::string(outcome_name(by_value))) +
+               ")";
+    return;
+  }
+  v.outcome = by_value;
+  switch (by_value) {
+    case Outcome::kAgree:
+      v.reason = "the measured range " + spread + " lies inside the band " + band;
+      break;
+    case Outcome::kDisagree:
+      v.reason = "the whole measured range " + spread + " lies " +
+                 (v.value > v.hi ? "above" : "below") + " the band " + band;
+      break;
+    case Outcome::kInconclusive:
+      v.reason = std::isfinite(v.value) && std::isfinite(v.spread)
+                     ? "the measured range " + spread + " reaches across an end of the band " +
+                           band + ": the spread is too large to decide"
+                     : "the measured value is not a finite number";
+      break;
+  }
+  if (!grain_known) v.reason += "; the grain size is not known, so the scale R/d was not checked";
+}
+
 struct Builder {
   const CaseResult& c;
   const VerdictPolicy& policy;
-  std::vector<Verdict>& out;
+  double window = kPaperWindowFraction;
+  std::vector<Row> rows;
 
   // A ratio whose continuum value is 1; `net` is the slip-line net it uses, if any.
   void ratio(const std::string& comparison, const std::string& quantity, double cohesion,
              const std::optional<MeanSd>& m, const std::optional<SliplineCoefficients>* net,
              const std::string& net_error) {
-    Verdict v = start(comparison, quantity, cohesion);
+    Row row = start(comparison, quantity, cohesion);
+    Verdict& v = row.v;
     v.target = 1.0;
     v.lo = 1.0 - policy.ratio_tolerance;
     v.hi = 1.0 + policy.ratio_tolerance;
     v.tolerance = "1 +- " + num(100.0 * policy.ratio_tolerance) + " %";
     v.spread_kind = "standard deviation along the averaging window";
-    std::string uncertified;
     if (net && !*net) {
-      finish_missing(v, "the slip-line net could not be built" +
-                            (net_error.empty() ? std::string() : ": " + net_error));
+      missing(row, "the slip-line net could not be built" +
+                       (net_error.empty() ? std::string() : ": " + net_error));
       return;
     }
-    if (net && !(*net)->note.empty()) uncertified = "the slip-line net is not certified: " + (*net)->note;
+    if (net && !(*net)->note.empty()) {
+      row.blockers += (row.blockers.empty() ? "" : "; ") +
+                      std::string("the slip-line net is not certified: ") + (*net)->note;
+    }
     if (!m) {
-      finish_missing(v, "the ratio could not be computed (see the case's notes)");
+      missing(row, "the ratio could not be computed (see the case's notes)");
       return;
     }
     v.value = m->mean;
     v.spread = m->sd;
-    finish(v, uncertified);
+    rows.push_back(std::move(row));
   }
 
   // A power-law exponent against the exponent of the model curve on the same depths.
   void exponent(const std::string& comparison, const std::string& quantity, double cohesion,
                 const std::optional<PowerLawFit>& fit, const Series* series,
                 const std::function<double(double)>& model) {
-    Verdict v = start(comparison, quantity, cohesion);
+    Row row = start(comparison, quantity, cohesion);
+    Verdict& v = row.v;
     v.spread_kind = "standard error of the fit";
     v.tolerance = "model +- " + num(policy.exponent_tolerance);
     std::optional<PowerLawFit> model_fit;
@@ -83,7 +132,7 @@ struct Builder {
       }
     }
     if (!fit || !model_fit) {
-      finish_missing(v, "the exponent could not be fitted (see the case's notes)");
+      missing(row, "the exponent could not be fitted (see the case's notes)");
       return;
     }
     v.target = model_fit->exponent;
@@ -91,64 +140,90 @@ struct Builder {
     v.hi = v.target + policy.exponent_tolerance;
     v.value = fit->exponent;
     v.spread = fit->exponent_se;
-    finish(v, "");
+    rows.push_back(std::move(row));
   }
-
-  double window = kPaperWindowFraction;
 
  private:
-  Verdict start(const std::string& comparison, const std::string& quantity, double cohesion) const {
-    Verdict v;
-    v.case_name = c.spec.name;
-    v.comparison = comparison;
-    v.quantity = quantity;
-    v.cohesion = cohesion;
-    return v;
+  Row start(const std::string& comparison, const std::string& quantity, double cohesion) const {
+    Row row;
+    row.v.case_name = c.spec.name;
+    row.v.comparison = comparison;
+    row.v.quantity = quantity;
+    row.v.cohesion = cohesion;
+    row.blockers = scale_problem(c, policy);
+    return row;
   }
 
-  void finish_missing(Verdict& v, const std::string& why) {
-    v.computed = false;
-    v.value = kNaN;
-    v.spread = kNaN;
-    v.outcome = Outcome::kInconclusive;
-    v.reason = why;
-    out.push_back(std::move(v));
-  }
-
-  void finish(Verdict& v, const std::string& uncertified) {
-    const Outcome by_value = judge(v.value, v.spread, v.lo, v.hi);
-    const std::string spread = band_text(v.value - v.spread, v.value + v.spread);
-    const std::string band = band_text(v.lo, v.hi);
-    std::string blockers = scale_problem(c, policy);
-    if (!uncertified.empty()) blockers += (blockers.empty() ? "" : "; ") + uncertified;
-    if (!blockers.empty()) {
-      v.outcome = Outcome::kInconclusive;
-      v.reason = blockers + " (the values alone would " +
-                 (by_value == Outcome::kInconclusive ? std::string("be inconclusive")
-                                                     : std::string(outcome_name(by_value))) +
-                 ")";
-    } else {
-      v.outcome = by_value;
-      switch (by_value) {
-        case Outcome::kAgree:
-          v.reason = "the measured range " + spread + " lies inside the band " + band;
-          break;
-        case Outcome::kDisagree:
-          v.reason = "the whole measured range " + spread + " lies " +
-                     (v.value > v.hi ? "above" : "below") + " the band " + band;
-          break;
-        case Outcome::kInconclusive:
-          v.reason = std::isfinite(v.value) && std::isfinite(v.spread)
-                         ? "the measured range " + spread + " reaches across an end of the band " +
-                               band + ": the spread is too large to decide"
-                         : "the measured value is not a finite number";
-          break;
-      }
-      if (!c.grain_diameter) v.reason += "; the grain size is not known, so the scale R/d was not checked";
-    }
-    out.push_back(std::move(v));
+  void missing(Row& row, const std::string& why) {
+    row.v.computed = false;
+    row.v.value = kNaN;
+    row.v.spread = kNaN;
+    row.v.reason = why;
+    rows.push_back(std::move(row));
   }
 };
+
+// The rows of one layer's case, in a fixed order (the same for every layer of a case).
+std::vector<Row> case_rows(const CaseResult& c, const Study& study) {
+  Builder b{c, study.verdict, study.window_fraction, {}};
+  if (c.runs.empty()) return {};
+  const std::string ref = reference_name(c);
+  const std::string rough = "slip-line net with the cone friction mu_og = " + num(c.rough_wall_friction);
+  const RunResult& dry = c.runs.front();
+  b.ratio(ref + " dry force vs WG-MALT, Eq. (10)", "D_TS", 0.0, c.d_ts, nullptr, "");
+  b.ratio(ref + " dry force vs MALT, Eq. (1), without the cone-angle factor f(Theta)", "D_MALT",
+          0.0, c.d_malt, nullptr, "");
+  b.ratio(ref + " dry force vs the slip-line net, smooth cone", "D_TS (slip line)", 0.0,
+          c.d_ts_slipline, &c.slipline, c.slipline_error);
+  if (c.rough_wall_friction != c.spec.wall_friction)
+    b.ratio(ref + " dry force vs the " + rough, "D_TS (slip line, mu_og)", 0.0,
+            c.d_ts_slipline_rough, &c.slipline_rough, c.slipline_rough_error);
+  b.exponent("growth of the " + ref + " dry force with depth, F ~ z^n, vs Eq. (10)'s", "n(F_dry)",
+             0.0, dry.fit, &dry.force, [&](double z) { return dry_force_eq10(c.closed, z); });
+  for (std::size_t i = 1; i < c.runs.size(); ++i) {
+    const RunResult& w = c.runs[i];
+    const double C = w.cohesion;
+    const std::string at = " (C = " + num(C) + " Pa)";
+    b.ratio(ref + " cohesive force F_C = F_wet - F_dry vs K_c C' S_p, Eq. (14)" + at, "D_LB", C,
+            w.d_lb, nullptr, "");
+    b.ratio(ref + " F_C vs the smooth slip-line net's K_c" + at, "D_LB (slip line)", C,
+            w.d_lb_slipline, &c.slipline, c.slipline_error);
+    if (c.rough_wall_friction != c.spec.wall_friction)
+      b.ratio(ref + " F_C vs the K_c of the " + rough + at, "D_LB (slip line, mu_og)", C,
+              w.d_lb_slipline_rough, &c.slipline_rough, c.slipline_rough_error);
+    b.ratio(ref + " wet force vs WG-MALT, Eq. (11)" + at, "F_wet / Eq. (11)", C, w.wet_ratio,
+            nullptr, "");
+    b.exponent("growth of the " + ref + " F_C with depth vs K_c C' S_p's" + at, "n(F_C)", C,
+               w.fit_f_c, w.f_c ? &*w.f_c : nullptr,
+               [&](double z) { return cohesive_force(c.closed, C, z); });
+  }
+  return b.rows;
+}
+
+// Several packed layers: each row's value becomes the mean of the layers' values and its spread
+// their standard deviation (the realisation-to-realisation scatter), from the layers where the
+// row could be computed; fewer than two such layers leave the first layer's row as it is.
+void combine_layers(std::vector<Row>& rows, const std::vector<std::vector<Row>>& others) {
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    Verdict& v = rows[i].v;
+    std::vector<double> values;
+    const auto take = [&](const Verdict& x) { values.push_back(x.computed ? x.value : kNaN); };
+    take(v);
+    for (const auto& o : others)
+      if (i < o.size() && o[i].v.quantity == v.quantity && o[i].v.cohesion == v.cohesion) take(o[i].v);
+    v.per_layer = values;
+    std::vector<double> finite;
+    for (double x : values)
+      if (std::isfinite(x)) finite.push_back(x);
+    if (finite.size() < 2) continue;
+    const MeanSd m = mean_sd(finite);
+    v.value = m.mean;
+    v.spread = m.sd;
+    v.computed = true;
+    v.spread_kind = "standard deviation between " + std::to_string(finite.size()) +
+                    " independently packed layers";
+  }
+}
 
 }  // namespace
 
@@ -171,40 +246,16 @@ Outcome judge(double value, double spread, double lo, double hi) {
 
 std::vector<Verdict> study_verdicts(const StudyResult& r) {
   std::vector<Verdict> out;
-  const VerdictPolicy& policy = r.study.verdict;
   for (const CaseResult& c : r.cases) {
-    Builder b{c, policy, out};
-    b.window = r.study.window_fraction;
-    const std::string ref = reference_name(c);
-    const std::string rough = "slip-line net with the cone friction mu_og = " + num(c.rough_wall_friction);
-    if (c.runs.empty()) continue;
-    const RunResult& dry = c.runs.front();
-    b.ratio(ref + " dry force vs WG-MALT, Eq. (10)", "D_TS", 0.0, c.d_ts, nullptr, "");
-    b.ratio(ref + " dry force vs MALT, Eq. (1), without the cone-angle factor f(Theta)", "D_MALT",
-            0.0, c.d_malt, nullptr, "");
-    b.ratio(ref + " dry force vs the slip-line net, smooth cone", "D_TS (slip line)", 0.0,
-            c.d_ts_slipline, &c.slipline, c.slipline_error);
-    if (c.rough_wall_friction != c.spec.wall_friction)
-      b.ratio(ref + " dry force vs the " + rough, "D_TS (slip line, mu_og)", 0.0,
-              c.d_ts_slipline_rough, &c.slipline_rough, c.slipline_rough_error);
-    b.exponent("growth of the " + ref + " dry force with depth, F ~ z^n, vs Eq. (10)'s", "n(F_dry)",
-               0.0, dry.fit, &dry.force, [&](double z) { return dry_force_eq10(c.closed, z); });
-    for (std::size_t i = 1; i < c.runs.size(); ++i) {
-      const RunResult& w = c.runs[i];
-      const double C = w.cohesion;
-      const std::string at = " (C = " + num(C) + " Pa)";
-      b.ratio(ref + " cohesive force F_C = F_wet - F_dry vs K_c C' S_p, Eq. (14)" + at, "D_LB", C,
-              w.d_lb, nullptr, "");
-      b.ratio(ref + " F_C vs the smooth slip-line net's K_c" + at, "D_LB (slip line)", C,
-              w.d_lb_slipline, &c.slipline, c.slipline_error);
-      if (c.rough_wall_friction != c.spec.wall_friction)
-        b.ratio(ref + " F_C vs the K_c of the " + rough + at, "D_LB (slip line, mu_og)", C,
-                w.d_lb_slipline_rough, &c.slipline_rough, c.slipline_rough_error);
-      b.ratio(ref + " wet force vs WG-MALT, Eq. (11)" + at, "F_wet / Eq. (11)", C, w.wet_ratio,
-              nullptr, "");
-      b.exponent("growth of the " + ref + " F_C with depth vs K_c C' S_p's" + at, "n(F_C)", C,
-                 w.fit_f_c, w.f_c ? &*w.f_c : nullptr,
-                 [&](double z) { return cohesive_force(c.closed, C, z); });
+    std::vector<Row> rows = case_rows(c, r.study);
+    if (!c.other_layers.empty()) {
+      std::vector<std::vector<Row>> others;
+      for (const auto& o : c.other_layers) others.push_back(case_rows(o, r.study));
+      combine_layers(rows, others);
+    }
+    for (Row& row : rows) {
+      finalize(row, c.grain_diameter.has_value());
+      out.push_back(std::move(row.v));
     }
   }
   return out;

@@ -33,12 +33,16 @@ struct Verdict {
   Outcome outcome = Outcome::kInconclusive;
   std::string reason;      // why, in words a reader understands without the paper
   bool computed = true;    // false: the statistic could not be computed (value is NaN)
+  // With several packed layers: the value of each (NaN where it could not be computed); value
+  // and spread are then their mean and standard deviation.
+  std::vector<double> per_layer;
 };
 
 /// Every comparison of every case, in case order: dry force against WG-MALT (Eq. 10), MALT
 /// (Eq. 1) and the smooth and rough slip-line nets; its power-law exponent against the model's;
 /// per cohesive run, F_C against K_c C' S_p (closed form and both nets), F_wet against Eq. (11)
-/// and the exponent of F_C.
+/// and the exponent of F_C. A case packed with several seeds is judged on the mean over its
+/// layers with the spread between them.
 std::vector<Verdict> study_verdicts(const StudyResult& r);
 
 /// A one-line overall conclusion: how many comparisons agree, disagree, are inconclusive.

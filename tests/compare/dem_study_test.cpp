@@ -6,7 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include <gmock/gmock.h>
+
 #include "compare/harness.hpp"
+#include "compare/report.hpp"
+#include "compare/verdict.hpp"
 #include "compare/study.hpp"
 #include "core/error.hpp"
 
@@ -131,6 +137,65 @@ TEST(DemStudy, InterruptedPenetrationResumesWhereItStopped) {
   EXPECT_EQ(resumed.cases[0].runs[0].force.force, whole.cases[0].runs[0].force.force);
   EXPECT_FALSE(std::filesystem::exists(ctl.out_dir / "dem/runs/t30_C0/pending.json"));
   std::filesystem::remove_all(base);
+}
+
+// Several seeds: one layer packed per seed, every run on each, and the verdicts judged on the
+// mean over the layers with the spread between them.
+TEST(DemStudy, SeveralSeedsGiveTheSpreadBetweenLayers) {
+  const auto dir = std::filesystem::temp_directory_path() / "granpen_compare_dem_seeds";
+  std::filesystem::remove_all(dir);
+  const std::string text = "[study]\nname = \"seeds\"\nslipline_n = 20\n"
+                           "[cases.t30]\nmaterial = \"spherical\"\nhalf_angle = \"30 deg\"\n"
+                           "radius = \"5 mm\"\ncohesion = [\"0 Pa\", \"400 Pa\"]\ndem_case = \"" +
+                           kTinyCase.string() + "\"\nstop_depth = \"1.5 mm\"\nseeds = [11, 12, 13]\n";
+  const Study s = parse_study(text, "seeds.toml", dir);
+  ASSERT_EQ(s.cases[0].seeds, (std::vector<std::uint64_t>{11, 12, 13}));
+  HarnessControl ctl;
+  ctl.out_dir = dir;
+  ctl.threads = 1;
+  const StudyResult r = run_study(s, ctl);
+  EXPECT_EQ(r.layers_packed, 3u);
+  EXPECT_EQ(r.dem_runs, 6u);
+  ASSERT_EQ(r.cases.size(), 1u);
+  const CaseResult& c = r.cases[0];
+  ASSERT_EQ(c.other_layers.size(), 2u);
+  EXPECT_TRUE(std::filesystem::exists(dir / "dem/runs/t30_C400_seed13/force_depth.csv"));
+  // Different packings give different forces.
+  EXPECT_NE(c.runs[0].force.force, c.other_layers[0].runs[0].force.force);
+  ASSERT_TRUE(c.d_ts && c.other_layers[0].d_ts && c.other_layers[1].d_ts);
+  const std::vector<double> layers{c.d_ts->mean, c.other_layers[0].d_ts->mean,
+                                   c.other_layers[1].d_ts->mean};
+  const MeanSd expect = mean_sd(layers);
+  const auto verdicts = study_verdicts(r);
+  const Verdict& ts = verdicts.front();
+  ASSERT_EQ(ts.quantity, "D_TS");
+  EXPECT_EQ(ts.per_layer, layers);
+  EXPECT_DOUBLE_EQ(ts.value, expect.mean);
+  EXPECT_DOUBLE_EQ(ts.spread, expect.sd);
+  EXPECT_EQ(ts.spread_kind, "standard deviation between 3 independently packed layers");
+  EXPECT_EQ(ts.outcome, Outcome::kInconclusive);  // R/d of the tiny layer is about 1.7
+  const std::string md = markdown_summary(r);
+  EXPECT_THAT(md, ::testing::HasSubstr("| quantity | seed 11 | seed 12 | seed 13 | mean +- sd between layers |"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DemStudy, SeedsAreCheckedWhenTheStudyIsRead) {
+  const std::string head = "[cases.x]\nmaterial = \"spherical\"\nhalf_angle = \"30 deg\"\nradius = \"5 mm\"\n"
+                           "cohesion = [\"0 Pa\"]\n";
+  const std::string dem = "dem_case = \"" + kTinyCase.string() + "\"\n";
+  const auto error = [](const std::string& text) {
+    try {
+      parse_study(text, "s.toml", "/tmp");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_THAT(error(head + "reference = [\"a.csv\"]\nseeds = [1, 2]\n"), ::testing::HasSubstr("seeds need dem_case"));
+  EXPECT_THAT(error(head + dem + "seeds = [1, 1]\n"), ::testing::HasSubstr("seed 1 is listed twice"));
+  EXPECT_THAT(error(head + dem + "seeds = [1.5]\n"), ::testing::HasSubstr("whole numbers, not 1.5"));
+  EXPECT_THAT(error(head + dem + "seeds = [-3]\n"), ::testing::HasSubstr("packing seeds"));
+  EXPECT_THAT(error(head + dem + "seeds = []\n"), ::testing::HasSubstr("seeds' in s.toml must not be an empty list"));
 }
 
 TEST(DemStudy, MaterialMismatchIsAnInputError) {
