@@ -54,6 +54,11 @@ const ParamSpec kMinScale{"min_scale", "smallest continuum scale R/d", Dimension
                           Range::non_negative(), VerdictPolicy{}.min_scale,
                           "DEM references with fewer grain diameters across the cone radius are "
                           "inconclusive (paper: R/d = 14-21)"};
+const ParamSpec kContinuumRadius{"continuum_radius", "continuum window radius R_p/d",
+                                 Dimension::kDimensionless, "", Range::positive(),
+                                 VerdictPolicy{}.continuum_radius,
+                                 "ratios are also judged on the rows where the cone's section at "
+                                 "the surface spans at least this many grain diameters"};
 const ParamSpec kGrainDiameter{"grain_diameter", "mean grain diameter d", Dimension::kLength, "mm",
                                Range::positive(), std::nullopt,
                                "grain size of reference files, for the R/d check (DEM cases: "
@@ -149,7 +154,7 @@ StudyCase parse_case(const TomlReader& r, const std::string& name,
 
 const std::vector<ParamSpec>& study_schema() {
   static const std::vector<ParamSpec> s{kWindow, kSliplineN, kRatioTolerance, kExponentTolerance,
-                                        kMinScale};
+                                        kMinScale, kContinuumRadius};
   return s;
 }
 
@@ -180,6 +185,7 @@ Study parse_study(const std::string& text, const std::string& source,
     st.verdict.ratio_tolerance = s.quantity(kRatioTolerance);
     st.verdict.exponent_tolerance = s.quantity(kExponentTolerance);
     st.verdict.min_scale = s.quantity(kMinScale);
+    st.verdict.continuum_radius = s.quantity(kContinuumRadius);
   } else {
     st.slipline_n = static_cast<std::size_t>(kDefaultSliplineN);
   }

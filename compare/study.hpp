@@ -27,6 +27,9 @@ struct VerdictPolicy {
   // The smallest R/d of the paper's DEM runs (R = 28.6-42.9 mm, d = 2 mm: 14-21), section 2.3
   // of Iikawa & Katsuragi (2024).
   double min_scale = 14.0;
+  // The continuum window: the rows where the cone's section at the free surface has a radius
+  // R_p of at least this many grain diameters (the face then touches many grains).
+  double continuum_radius = 5.0;
 };
 
 struct StudyCase {

@@ -86,7 +86,7 @@ struct Builder {
   // A ratio whose continuum value is 1; `net` is the slip-line net it uses, if any.
   void ratio(const std::string& comparison, const std::string& quantity, double cohesion,
              const std::optional<MeanSd>& m, const std::optional<SliplineCoefficients>* net,
-             const std::string& net_error) {
+             const std::string& net_error, const std::string& why_missing = "") {
     Row row = start(comparison, quantity, cohesion);
     Verdict& v = row.v;
     v.target = 1.0;
@@ -104,7 +104,8 @@ struct Builder {
                       std::string("the slip-line net is not certified: ") + (*net)->note;
     }
     if (!m) {
-      missing(row, "the ratio could not be computed (see the case's notes)");
+      missing(row, why_missing.empty() ? "the ratio could not be computed (see the case's notes)"
+                                       : why_missing);
       return;
     }
     v.value = m->mean;
@@ -163,6 +164,43 @@ struct Builder {
   }
 };
 
+// The rows of `s` in the continuum window (R_p >= continuum_radius d); empty without a grain size.
+Series continuum_rows(const CaseResult& c, const Series& s, double continuum_radius) {
+  Series out;
+  out.label = s.label;
+  if (!c.grain_diameter) return out;
+  const double rp_min = continuum_radius * *c.grain_diameter;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (wgmalt::penetration(c.spec.cone, s.depth[i]).R_p >= rp_min) {
+      out.depth.push_back(s.depth[i]);
+      out.force.push_back(s.force[i]);
+    }
+  return out;
+}
+
+// A ratio over the continuum window, or why there is none.
+std::optional<MeanSd> continuum_ratio(const CaseResult& c, const Series& s, double continuum_radius,
+                                      const std::function<double(double)>& model, std::string& why) {
+  if (!c.grain_diameter) {
+    why = "the grain size is not known, so the continuum window cannot be placed";
+    return std::nullopt;
+  }
+  const Series w = continuum_rows(c, s, continuum_radius);
+  if (w.size() < 2) {
+    const double rp = s.size() ? wgmalt::penetration(c.spec.cone, s.depth.back()).R_p : 0.0;
+    why = "fewer than 2 rows have a section radius R_p of " + num(continuum_radius) +
+          " grain diameters (the deepest row reaches R_p = " +
+          num(std::round(rp / *c.grain_diameter * 100.0) / 100.0) + " d)";
+    return std::nullopt;
+  }
+  try {
+    return ratio_stats(w, model, 1.0);
+  } catch (const ComputeError& e) {
+    why = e.what();
+    return std::nullopt;
+  }
+}
+
 // The rows of one layer's case, in a fixed order (the same for every layer of a case).
 std::vector<Row> case_rows(const CaseResult& c, const Study& study) {
   Builder b{c, study.verdict, study.window_fraction, {}};
@@ -180,6 +218,12 @@ std::vector<Row> case_rows(const CaseResult& c, const Study& study) {
             c.d_ts_slipline_rough, &c.slipline_rough, c.slipline_rough_error);
   b.exponent("growth of the " + ref + " dry force with depth, F ~ z^n, vs Eq. (10)'s", "n(F_dry)",
              0.0, dry.fit, &dry.force, [&](double z) { return dry_force_eq10(c.closed, z); });
+  const double cr = study.verdict.continuum_radius;
+  const std::string in_window = ", rows with R_p >= " + num(cr) + " d";
+  std::string why;
+  const auto ts_window = continuum_ratio(c, dry.force, cr, [&](double z) { return dry_force_eq10(c.closed, z); }, why);
+  b.ratio(ref + " dry force vs WG-MALT, Eq. (10)" + in_window, "D_TS (continuum window)", 0.0,
+          ts_window, nullptr, "", why);
   for (std::size_t i = 1; i < c.runs.size(); ++i) {
     const RunResult& w = c.runs[i];
     const double C = w.cohesion;
@@ -193,6 +237,12 @@ std::vector<Row> case_rows(const CaseResult& c, const Study& study) {
               w.d_lb_slipline_rough, &c.slipline_rough, c.slipline_rough_error);
     b.ratio(ref + " wet force vs WG-MALT, Eq. (11)" + at, "F_wet / Eq. (11)", C, w.wet_ratio,
             nullptr, "");
+    std::string why_lb = "F_C could not be formed (see the case's notes)";
+    std::optional<MeanSd> lb_window;
+    if (w.f_c)
+      lb_window = continuum_ratio(c, *w.f_c, cr, [&](double z) { return cohesive_force(c.closed, C, z); }, why_lb);
+    b.ratio(ref + " F_C vs K_c C' S_p, Eq. (14)" + in_window + at, "D_LB (continuum window)", C,
+            lb_window, nullptr, "", why_lb);
     b.exponent("growth of the " + ref + " F_C with depth vs K_c C' S_p's" + at, "n(F_C)", C,
                w.fit_f_c, w.f_c ? &*w.f_c : nullptr,
                [&](double z) { return cohesive_force(c.closed, C, z); });

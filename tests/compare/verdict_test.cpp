@@ -98,6 +98,12 @@ TEST(Verdict, RatiosWithinTheToleranceAgreeAndFarOnesDisagree) {
     EXPECT_NEAR(n.target, 3.0, 1e-6);  // V_p ~ z^3 before burial
     EXPECT_NEAR(find(v, "D_LB").value, 1.0, 1e-9);  // the same wobble in F_wet and F_dry cancels in F_C
     EXPECT_NEAR(find(v, "n(F_C)").target, 2.0, 1e-6);            // S_p ~ z^2
+    // The continuum window: rows with R_p = z tan(45 deg) >= 5 mm, i.e. z >= 5 mm.
+    const Verdict& w = find(v, "D_TS (continuum window)");
+    EXPECT_TRUE(w.computed);
+    EXPECT_NEAR(w.value, 1.05, 2e-3);
+    EXPECT_EQ(w.outcome, Outcome::kAgree) << w.reason;
+    EXPECT_EQ(find(v, "D_LB (continuum window)").outcome, Outcome::kAgree);
   }
   {
     const auto v = study_verdicts(study_of(s, 2.0, 0.05, 1e-3));
@@ -131,6 +137,11 @@ TEST(Verdict, CoarseGrainsMakeEveryComparisonInconclusive) {
     }
   }
   EXPECT_THAT(find(v, "D_TS").reason, HasSubstr("the values alone would disagree"));
+  // R_p never reaches 5 grain diameters of 10 mm on a 42.9 mm cone.
+  const Verdict& w = find(v, "D_TS (continuum window)");
+  EXPECT_FALSE(w.computed);
+  EXPECT_THAT(w.reason, HasSubstr("fewer than 2 rows have a section radius R_p of 5 grain diameters "
+                                  "(the deepest row reaches R_p = 4.29 d)"));
   EXPECT_THAT(verdict_summary(v), HasSubstr("No comparison can decide"));
 }
 
@@ -143,6 +154,7 @@ TEST(Verdict, UnknownGrainSizeIsSaidAndFoldedNetsAreNotCertified) {
   const auto v = study_verdicts(study_of(s, 1.0, 0.0, std::nullopt, folded));
   EXPECT_EQ(find(v, "D_TS").outcome, Outcome::kAgree);
   EXPECT_THAT(find(v, "D_TS").reason, HasSubstr("scale R/d was not checked"));
+  EXPECT_THAT(find(v, "D_TS (continuum window)").reason, HasSubstr("continuum window cannot be placed"));
   const Verdict& sl = find(v, "D_TS (slip line)");
   EXPECT_NEAR(sl.value, 1.0, 1e-9);
   EXPECT_EQ(sl.outcome, Outcome::kInconclusive);
