@@ -40,7 +40,7 @@ inline Vec3 rolling_torque(double* hr, const Vec3& wr, const Vec3& nrm, const Co
 
 constexpr double kInertiaFactor = 0.4;  // I = 2/5 m r^2 (solid sphere)
 constexpr double kMaxSpeed = 20.0;      // [m/s] a grain faster than this is a blow-up
-constexpr int kForceComponents = 6;     // fx fy fz tx ty tz per particle in thread buffers
+constexpr int kForceComponents = 6;     // fx fy fz tx ty tz per pair slot and per row sum
 
 template <class T>
 void put(std::string& out, const T& v) {
@@ -353,7 +353,8 @@ void System::rebuild() {
 }
 
 void System::fill_pair_constants() {
-  // a fresh vector, not resize(): growing by resize() doubles the capacity (memory per grain)
+  // Pair constants, the reverse list and the pair outputs of the current list. Fresh
+  // vectors, not resize(): growing by resize() doubles the capacity (memory per grain).
   std::vector<PairConstants> out(nbr_j_.size());
   const std::size_t n = p_.size();
   const double* rad = p_.radius.data();
@@ -370,6 +371,19 @@ void System::fill_pair_constants() {
     }
   }
   pair_c_.swap(out);
+  // The reverse list (for each j, the slots k with nbr_j_[k] == j in ascending k) and the
+  // pair pass's output arrays, every entry of which each pass writes.
+  std::vector<std::uint32_t> rs(n + 1, 0), rk(nbr_j_.size());
+  for (const std::uint32_t j : nbr_j_) ++rs[j + 1];
+  std::partial_sum(rs.begin(), rs.end(), rs.begin());
+  {
+    std::vector<std::uint32_t> fill(rs.begin(), rs.end() - 1);
+    for (std::size_t k = 0; k < nbr_j_.size(); ++k) rk[fill[nbr_j_[k]]++] = static_cast<std::uint32_t>(k);
+  }
+  rev_start_.swap(rs);
+  rev_k_.swap(rk);
+  std::vector<double>(nbr_j_.size() * kForceComponents).swap(pair_out_);
+  std::vector<double>(n * kForceComponents).swap(row_out_);
 }
 
 template <RollingModel R, bool Twist, bool Bond, bool Record>
@@ -423,11 +437,9 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
   };
   const std::size_t i_begin = row_split(t), i_end = row_split(t + 1);
   PairBatch& b = batch_[t];
-  double* __restrict f = thread_buf_[t].data();  // zeroed by the previous wall pass
-  // The index range [lo, hi) this thread's buffer receives (its rows and their j > i): the wall
-  // pass sums and clears only those entries of each buffer (the rest stays zero).
-  std::size_t lo = n, hi = 0;
-  if (i_begin < i_end) lo = i_begin;
+  // Outputs (see pair_out_): only this thread's rows and their list slots are written.
+  double* __restrict po = pair_out_.data();
+  double* __restrict ro = row_out_.data();
   std::size_t i = i_begin;
   while (i < i_end) {
     // ---- pass 1: distances of whole rows until the batch holds kBatch candidates ----------
@@ -459,14 +471,16 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
         zk[zc] = k;  // out of contact: its springs relax (below)
         zc += touching ? 0 : 1;
       }
-      if (len > 0) hi = std::max(hi, static_cast<std::size_t>(nj[start[i + 1] - 1]) + 1);
-      hi = std::max(hi, i + 1);
       ++i;
     }
-    // Out of contact: springs relax; only a bridge may still pull (Eq. 6, pass 3).
+    // Out of contact: springs relax and the slot adds nothing; only a bridge may still pull
+    // (Eq. 6, pass 3).
     for (std::size_t z = 0; z < zc; ++z) {
-      double* h = hist + static_cast<std::size_t>(b.zero_k[z]) * stride;
+      const std::size_t k = b.zero_k[z];
+      double* h = hist + k * stride;
       for (int s = 0; s < Layout::kWallStride; ++s) h[s] = 0.0;
+      double* o = po + k * kForceComponents;
+      for (int s = 0; s < kForceComponents; ++s) o[s] = 0.0;
     }
     // ---- pass 2: everything that does not depend on the history (vectorised) ---------------
     // normal, overlap, Hertz coefficients, relative velocities at the contact point, the
@@ -572,9 +586,9 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
     std::size_t row = row0;
     Vec3 fi, ti;
     auto flush = [&](std::size_t r) {
-      double* fo = f + kForceComponents * r;
-      fo[0] += fi.x; fo[1] += fi.y; fo[2] += fi.z;
-      fo[3] += ti.x; fo[4] += ti.y; fo[5] += ti.z;
+      double* fo = ro + kForceComponents * r;
+      fo[0] = fi.x; fo[1] = fi.y; fo[2] = fi.z;
+      fo[3] = ti.x; fo[4] = ti.y; fo[5] = ti.z;
       fi = Vec3{}; ti = Vec3{};
     };
     for (std::size_t c = 0; c < cnt; ++c) {
@@ -596,9 +610,8 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
               rec->push_back({static_cast<std::uint32_t>(ii), j, fc,
                               Vec3{px[ii], py[ii], pz[ii]} - nrm * (0.5 * (r + rad[ii] - rad[j]))});
             fi += fc;
-            f[kForceComponents * j + 0] -= fc.x;
-            f[kForceComponents * j + 1] -= fc.y;
-            f[kForceComponents * j + 2] -= fc.z;
+            double* o = po + k * kForceComponents;  // its torque entries stay zero
+            o[0] = fc.x; o[1] = fc.y; o[2] = fc.z;
           }
           continue;
         }
@@ -649,21 +662,20 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
         rec->push_back({static_cast<std::uint32_t>(ii), j, force, Vec3{px[ii], py[ii], pz[ii]} - nrm * cri});
       fi += force;
       ti += tq_i;
-      double* fj = f + kForceComponents * j;
-      fj[0] -= force.x; fj[1] -= force.y; fj[2] -= force.z;
-      fj[3] += tq_j.x; fj[4] += tq_j.y; fj[5] += tq_j.z;
+      double* o = po + static_cast<std::size_t>(k) * kForceComponents;
+      o[0] = force.x; o[1] = force.y; o[2] = force.z;
+      o[3] = tq_j.x; o[4] = tq_j.y; o[5] = tq_j.z;
     }
     while (row < i) flush(row++);
   }
-  slots_[t].buf_lo = lo;
-  slots_[t].buf_hi = hi;
 #pragma omp barrier
 }
 
 template <RollingModel R, bool Twist, bool Kick, bool Record>
 void System::wall_rows(std::size_t t, std::size_t& bad, std::size_t& bad_speed) {
-  // Runs inside the step's parallel region: sums the per-thread pair buffers (and zeroes them
-  // for the next pass), adds gravity, floor and cone, and with Kick the second half kick.
+  // Runs inside the step's parallel region: sums the pair pass's outputs per particle (in the
+  // order of pair_out_'s comment), adds gravity, floor and cone, and with Kick the second half
+  // kick.
   const std::size_t n = p_.size();
   const double dt = cfg_.timestep, g = cfg_.gravity;
   const ContactModel& m = model_;
@@ -716,21 +728,26 @@ void System::wall_rows(std::size_t t, std::size_t& bad, std::size_t& bad_speed) 
   };
 
   {
-    Vec3 cf, ct;
-    const std::size_t nbuf = thread_buf_.size();
+    std::vector<ConeHit>& hits = slots_[t].cone_hits;
+    hits.clear();
+    const double* __restrict po = pair_out_.data();
+    const double* __restrict ro = row_out_.data();
+    const std::uint32_t* __restrict rs = rev_start_.data();
+    const std::uint32_t* __restrict rk = rev_k_.data();
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-      double acc[kForceComponents] = {0, 0, 0, 0, 0, 0};
-      // Fixed thread order: deterministic sum. A buffer is zero outside the range its thread
-      // wrote, and acc starts at +0, so skipping it gives the same bits as adding it.
-      for (std::size_t b = 0; b < nbuf; ++b) {
-        if (i < slots_[b].buf_lo || i >= slots_[b].buf_hi) continue;
-        double* bi = thread_buf_[b].data() + kForceComponents * i;
-        for (int k = 0; k < kForceComponents; ++k) {
-          acc[k] += bi[k];
-          bi[k] = 0.0;
-        }
+      // The slots where i is the second particle (rows before i, in row order), then i's own
+      // row: the order in which a one-thread pass accumulated them (the final 0.0 + keeps the
+      // sign of a zero as that pass's buffer sum did).
+      double sum[kForceComponents] = {0, 0, 0, 0, 0, 0};
+      for (std::uint32_t q = rs[i]; q < rs[i + 1]; ++q) {
+        const double* o = po + static_cast<std::size_t>(rk[q]) * kForceComponents;
+        sum[0] -= o[0]; sum[1] -= o[1]; sum[2] -= o[2];
+        sum[3] += o[3]; sum[4] += o[4]; sum[5] += o[5];
       }
+      const double* own = ro + kForceComponents * i;
+      double acc[kForceComponents];
+      for (int k = 0; k < kForceComponents; ++k) acc[k] = 0.0 + (sum[k] + own[k]);
       Vec3 f{acc[0], acc[1], acc[2] - p_.mass[i] * g};
       Vec3 tq{acc[3], acc[4], acc[5]};
       const double ri = p_.radius[i];
@@ -787,8 +804,8 @@ void System::wall_rows(std::size_t t, std::size_t& bad, std::size_t& bad_speed) 
                               xi - cd.normal * cd.distance});
             f += fw;
             tq += tw;
-            cf -= fw;
-            ct -= cross(cd.point - tip, fw) + tw;  // reaction torque about the tip (approx. for rolling)
+            // reaction torque about the tip (approx. for rolling)
+            hits.push_back({fw, cross(cd.point - tip, fw) + tw});
           }
         }
       }
@@ -805,8 +822,6 @@ void System::wall_rows(std::size_t t, std::size_t& bad, std::size_t& bad_speed) 
         if (!(ux * ux + uy * uy + uz * uz < kMaxSpeed2)) bad_speed = std::min(bad_speed, i);
       }
     }
-    slots_[t].cone_force = cf;
-    slots_[t].cone_torque = ct;
   }
 }
 
@@ -822,9 +837,9 @@ void System::force_pass() {
     throw ComputeError("contact history layout of the model (stride " + std::to_string(model_.stride) +
                        ") differs from the kernel's (" + std::to_string(Layout::kStride) + ")");
   const auto nt = static_cast<std::size_t>(cfg_.threads);
-  if (thread_buf_.size() != nt) thread_buf_.resize(nt);
-  for (auto& b : thread_buf_)
-    if (b.size() != n * kForceComponents) b.assign(n * kForceComponents, 0.0);
+  if (pair_out_.size() != nbr_j_.size() * kForceComponents || row_out_.size() != n * kForceComponents ||
+      rev_start_.size() != n + 1)
+    fill_pair_constants();  // (not after a rebuild, which fills them, nor after deserialize)
   if (slots_.size() != nt) slots_.resize(nt);
   if (batch_.size() != nt) batch_.resize(nt);
   for (auto& b : batch_)
@@ -846,17 +861,19 @@ void System::force_pass() {
   }
   std::size_t bad_pair = std::numeric_limits<std::size_t>::max(), bad_wall = bad_pair,
               bad_speed = bad_pair;
-  Vec3 cf, ct;
+  Vec3 cf, ct;  // in particle order, whatever the split (see ThreadSlot)
   for (const auto& s : slots_) {
     bad_pair = std::min(bad_pair, s.bad_pair);
     bad_wall = std::min(bad_wall, s.bad_wall);
     bad_speed = std::min(bad_speed, s.bad_speed);
-    cf += s.cone_force;
-    ct += s.cone_torque;
+    for (const ConeHit& h : s.cone_hits) {
+      cf -= h.force;
+      ct -= h.torque;
+    }
   }
   if (cone_) {
-    cone_->force = cf;
-    cone_->torque = ct;
+    cone_->force = Vec3{} + cf;
+    cone_->torque = Vec3{} + ct;
   }
   if constexpr (Record) {
     contacts_.clear();
@@ -961,7 +978,8 @@ std::size_t System::memory_bytes() const {
   b += p_.id.capacity() * sizeof(std::int64_t);
   b += (nbr_start_.capacity() + nbr_j_.capacity()) * sizeof(std::uint32_t);
   b += pair_c_.capacity() * sizeof(PairConstants);
-  for (const auto& t : thread_buf_) b += t.capacity() * sizeof(double);
+  b += (pair_out_.capacity() + row_out_.capacity()) * sizeof(double);
+  b += (rev_start_.capacity() + rev_k_.capacity()) * sizeof(std::uint32_t);
   for (const auto& t : batch_) b += t.bytes();
   return b;
 }

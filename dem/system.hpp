@@ -4,8 +4,9 @@
 // Verlet integrator. Pair forces run over a half neighbour list (Verlet list with skin) built
 // from a cell grid; particles are re-sorted by cell at every rebuild for locality. The
 // contact kernel is a template over the sub-model choices, chosen once per step (no virtual
-// call per contact). OpenMP threads accumulate into private force buffers that are summed in
-// a fixed order: results are deterministic for a given thread count.
+// call per contact). Every sum over contacts runs in an order fixed by the neighbour list, not
+// by the split of the work between OpenMP threads: the results are the same bits for every
+// thread count.
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -198,15 +199,25 @@ class System {
   std::vector<PairBatch> batch_;
   // Wall histories: one record per particle for the floor and for the cone.
   std::vector<double> floor_hist_, cone_hist_;
-  // Every thread's pair pass writes thread_buf_[t] (zeroed again by the wall pass that sums it;
-  // only the range recorded in slots_[t] is touched, so a thread rarely reads another's buffer).
-  std::vector<std::vector<double>> thread_buf_;
-  // Per-thread results of a force pass, one cache line each (no false sharing), and the index
-  // range [buf_lo, buf_hi) of thread_buf_[t] that its pair pass wrote.
+  // Results of the pair pass, in a layout that does not depend on how the rows are split
+  // between threads (the forces are then the same bits for every thread count):
+  //  pair_out_[6k..6k+5]: list slot k's force on i and torque on j (zero out of contact);
+  //  row_out_[6i..6i+5]: the force and torque on i summed over its own row, in list order.
+  // The wall pass sums, for each particle j, -force and +torque over the slots of the rows
+  // before it (rev_k_[rev_start_[j] .. rev_start_[j+1]), ascending: row order), then adds its
+  // own row: the order of a one-thread pass. Derived data, not serialized.
+  std::vector<double> pair_out_, row_out_;
+  std::vector<std::uint32_t> rev_start_, rev_k_;
+  // One cone contact of the wall pass: the force on the cone and its torque about the tip.
+  struct ConeHit {
+    Vec3 force, torque;
+  };
+  // Per-thread results of a force pass, one cache line each (no false sharing); the cone hits
+  // of each thread in particle order (static schedule: thread order is particle order), summed
+  // in that order after the pass.
   struct alignas(64) ThreadSlot {
-    Vec3 cone_force, cone_torque;
     std::size_t bad_pair = 0, bad_wall = 0, bad_speed = 0;
-    std::size_t buf_lo = 0, buf_hi = 0;
+    std::vector<ConeHit> cone_hits;
   };
   std::vector<ThreadSlot> slots_;
   bool force_rebuild_ = true;

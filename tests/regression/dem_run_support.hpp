@@ -12,8 +12,10 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 extern char** environ;
@@ -46,6 +48,26 @@ rayleigh_fraction = 0.25
 force_interval = "0.1 mm"
 checkpoint_interval = "0.002 s"
 )";
+
+/// kTinyPenetrationCase with some of its `key = value` lines replaced (throws
+/// std::invalid_argument for a key it does not have).
+inline std::string tiny_case_with(const std::vector<std::pair<std::string, std::string>>& values) {
+  std::string c = kTinyPenetrationCase;
+  for (const auto& [key, value] : values) {
+    const auto at = c.find("\n" + key + " = ");
+    if (at == std::string::npos) throw std::invalid_argument("no key " + key + " in the tiny case");
+    const auto eol = c.find('\n', at + 1);
+    c.replace(at + 1, eol - at - 1, key + " = " + value);
+  }
+  return c;
+}
+
+/// The tiny case with a short stroke for resume tests: a 2 mm gap at 200 mm/s, then 1 mm into
+/// the layer (about 1 600 steps).
+inline std::string short_stroke_case() {
+  return tiny_case_with({{"stop_depth", "\"1 mm\""}, {"speed", "\"200 mm/s\""}, {"gap", "\"2 mm\""},
+                         {"relax_time", "\"0.002 s\""}, {"rayleigh_fraction", "0.3"}});
+}
 
 inline fs::path tiny_layer() {
   return fs::path(GRANPEN_SOURCE_DIR) / "tests/regression/data/tiny_layer.dump";

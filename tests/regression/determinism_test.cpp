@@ -1,7 +1,8 @@
-// Determinism (issue 7): the same case, layer, seed and thread count give byte-identical
-// outputs (force-depth series and checkpoint); a different thread count changes the order of
-// floating-point sums, so the series agree only within a stated tolerance
-// (docs/reliability.md): every row's F_z within kThreadForceTol of the largest |F_z| of the run.
+// Determinism: the same case, layer and seed give byte-identical outputs (force-depth series and
+// checkpoint) run after run, and for every thread count: every sum over contacts runs in an
+// order fixed by the neighbour list, not by the split of the work between threads
+// (dem/system.hpp). The thread test runs an 8 mm stroke through the tiny layer, long enough for
+// the contacts to churn (neighbour lists rebuilt, grains pushed aside).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,8 +14,14 @@
 namespace granpen::test {
 namespace {
 
-// 1 vs 2 threads: F_z rows within this fraction of max |F_z| (measured 7e-8 on the tiny case, docs/reliability.md).
-constexpr double kThreadForceTol = 1e-5;
+// The tiny case (dem_run_support.hpp) pushed 8 mm deep at 200 mm/s with the largest recommended
+// time step (0.4 Rayleigh times): about 3 800 steps of 235 grains, 21 neighbour rebuilds.
+std::string stroke_case() {
+  return tiny_case_with({{"stop_depth", "\"8 mm\""}, {"speed", "\"200 mm/s\""},
+                         {"gap", "\"2 mm\""},  // (0.5 mm: the cone starts inside a grain that sticks out)
+                         {"relax_time", "\"0.002 s\""}, {"rayleigh_fraction", "0.4"},
+                         {"checkpoint_interval", "\"0.01 s\""}});
+}
 
 struct RunOutput {
   int code = -1;
@@ -45,23 +52,32 @@ TEST(Determinism, SameSeedAndThreadsGiveBitIdenticalOutputs) {
   EXPECT_EQ(a2.csv, b2.csv) << "two threads: force-depth series differ between two identical runs";
   EXPECT_TRUE(a2.checkpoint == b2.checkpoint) << "two threads: final checkpoints differ";
 
-  // 1 vs 2 threads: same rows (depths), forces within the stated tolerance.
-  const Table t1 = parse_csv(a1.csv, "a1"), t2 = parse_csv(a2.csv, "a2");
-  ASSERT_EQ(t1.rows(), t2.rows());
-  const auto& d1 = t1.columns[t1.index("depth_m")];
-  const auto& d2 = t2.columns[t2.index("depth_m")];
-  const auto& f1 = t1.columns[t1.index("F_z_N")];
-  const auto& f2 = t2.columns[t2.index("F_z_N")];
-  double fmax = 0.0, dev = 0.0;
-  for (std::size_t i = 0; i < t1.rows(); ++i) {
-    EXPECT_NEAR(d1[i], d2[i], 1e-12) << "row " << i;
-    fmax = std::max(fmax, std::abs(f1[i]));
-    dev = std::max(dev, std::abs(f1[i] - f2[i]));
-  }
-  ASSERT_GT(fmax, 0.0) << "the cone never touched a grain";
-  std::cout << "1 vs 2 threads: max |dF_z| = " << dev << " N of max |F_z| = " << fmax << " N ("
-            << dev / fmax << ")\n";
-  EXPECT_LE(dev, kThreadForceTol * fmax);
+  EXPECT_EQ(a1.csv, a2.csv) << "1 and 2 threads: force-depth series differ";
+  EXPECT_TRUE(a1.checkpoint == a2.checkpoint) << "1 and 2 threads: final checkpoints differ";
+  fs::remove_all(dir);
+}
+
+TEST(Determinism, OneTwoAndThreeThreadsGiveTheSameBytesOverAnEightMillimetreStroke) {
+  const fs::path dir = regression_dir("threads");
+  std::ofstream(dir / "case.toml") << stroke_case();
+  const RunOutput t1 = penetrate(dir, "t1", 1), t2 = penetrate(dir, "t2", 2), t3 = penetrate(dir, "t3", 3);
+  ASSERT_EQ(t1.code, 0) << read_all(dir / "t1.log");
+  ASSERT_EQ(t2.code, 0) << read_all(dir / "t2.log");
+  ASSERT_EQ(t3.code, 0) << read_all(dir / "t3.log");
+  const Table t = parse_csv(t1.csv, "t1");
+  const auto& depth = t.columns[t.index("depth_m")];
+  const auto& fz = t.columns[t.index("F_z_N")];
+  ASSERT_FALSE(depth.empty());
+  EXPECT_GE(depth.back(), 0.008 - 1e-9) << "the stroke ended short of 8 mm";
+  EXPECT_GT(*std::max_element(fz.begin(), fz.end()), 0.0) << "the cone never touched a grain";
+  const std::string summary = read_all(dir / "t1" / "summary.json");
+  const auto at = summary.find("\"neighbour_rebuilds\": ");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_GE(std::stoi(summary.substr(at + 22)), 10) << "the contacts hardly changed: " << summary;
+  EXPECT_EQ(t1.csv, t2.csv) << "1 and 2 threads: force-depth series differ";
+  EXPECT_EQ(t1.csv, t3.csv) << "1 and 3 threads: force-depth series differ";
+  EXPECT_TRUE(t1.checkpoint == t2.checkpoint) << "1 and 2 threads: final checkpoints differ";
+  EXPECT_TRUE(t1.checkpoint == t3.checkpoint) << "1 and 3 threads: final checkpoints differ";
   fs::remove_all(dir);
 }
 
