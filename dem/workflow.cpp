@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -141,24 +142,145 @@ bool settle(System& sys, const DemCase& c, const RunControl& ctl, const std::str
                      " mm/s); raise pack.max_time or pack.rest_velocity");
 }
 
-// The checkpoint envelope shared by pack, repose and penetrate (kCheckpointVersion 2):
-//   magic '\0' | version u32 | fingerprint (u64 length, bytes) | the workflow's records |
+// The inputs of a run that shape its trajectory, as (key, value) lines in a fixed order
+// ("contact.restitution = 0.5"): what a checkpoint records and --resume compares, one key at a
+// time. Numbers are written to the last bit (shortest round-trip form), so any change counts.
+class Fingerprint {
+ public:
+  struct Change {
+    std::string key, was, now;
+  };
+  explicit Fingerprint(const std::string& command) { add("command", "dem " + command); }
+  void add(const std::string& key, const std::string& value) { lines_.emplace_back(key, value); }
+  void add(const std::string& key, double v, std::string_view unit = "") { add(key, std::vector{v}, unit); }
+  void add(const std::string& key, const std::vector<double>& v, std::string_view unit = "") {
+    std::string t;
+    for (const double x : v) {
+      if (!t.empty()) t += ", ";
+      t += exact(x);
+    }
+    if (!unit.empty()) {
+      t += ' ';
+      t.append(unit);
+    }
+    add(key, t);
+  }
+  [[nodiscard]] std::string text() const {
+    std::string t;
+    for (const auto& [k, v] : lines_) t += k + " = " + v + "\n";
+    return t;
+  }
+  /// The value of `key` ("" if absent).
+  [[nodiscard]] std::string value(const std::string& key) const {
+    for (const auto& [k, v] : lines_)
+      if (k == key) return v;
+    return {};
+  }
+  /// Compares a checkpoint's fingerprint text with this one: the first key whose value differs
+  /// (or that only one of them has) throws InputError "<where>checkpoint belongs to another
+  /// case or run: <key> was <old>, is now <new> ...", unless the key is in `allowed`: those
+  /// differences are returned.
+  std::vector<Change> compare(const std::string& stored, const std::vector<std::string>& allowed,
+                              const std::string& where) const {
+    std::vector<std::pair<std::string, std::string>> old;
+    std::size_t at = 0;
+    while (at < stored.size()) {
+      const std::size_t eol = stored.find('\n', at);
+      const std::string line = stored.substr(at, eol == std::string::npos ? std::string::npos : eol - at);
+      at = eol == std::string::npos ? stored.size() : eol + 1;
+      const std::size_t eq = line.find(" = ");
+      if (eq == std::string::npos)
+        throw FileError(where + "checkpoint is corrupted (fingerprint line \"" + printable(line) + "\")");
+      old.emplace_back(line.substr(0, eq), line.substr(eq + 3));
+    }
+    if (old.empty() || old[0] != lines_[0])
+      throw InputError(where + "checkpoint belongs to another command (" +
+                       printable(old.empty() ? std::string("none") : old[0].second) + "), this is " +
+                       lines_[0].second);
+    std::vector<Change> changes;
+    for (std::size_t k = 1; k < std::max(old.size(), lines_.size()); ++k) {
+      const std::string key = k < lines_.size() ? lines_[k].first : old[k].first;
+      const std::string was = k < old.size() && old[k].first == key ? old[k].second : "(not recorded)";
+      const std::string now = k < lines_.size() ? lines_[k].second : "(not set)";
+      if (was == now) continue;
+      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) {
+        changes.push_back({key, was, now});
+        continue;
+      }
+      throw InputError(where + "checkpoint belongs to another case or run: " + key + " was " +
+                       printable(was) + ", is now " + now +
+                       "; a resumed run keeps every input that shapes its trajectory" +
+                       (key == "cone.stop_depth" ? " (--allow-change stop_depth allows a new stop depth)" : ""));
+    }
+    return changes;
+  }
+
+ private:
+  static std::string exact(double v) {
+    std::array<char, 32> buf{};
+    const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+    return std::string(buf.data(), r.ptr);
+  }
+  // A stored value in a message: at most 80 characters, control bytes as '?'.
+  static std::string printable(std::string v) {
+    if (v.size() > 80) v = v.substr(0, 77) + "...";
+    for (char& ch : v)
+      if (static_cast<unsigned char>(ch) < 0x20 || static_cast<unsigned char>(ch) == 0x7f) ch = '?';
+    return v;
+  }
+  std::vector<std::pair<std::string, std::string>> lines_;
+};
+
+/// The contact law, material and integration inputs every command's trajectory depends on.
+void add_physics(Fingerprint& fp, const DemCase& c) {
+  const ContactSpec& s = c.contact;
+  fp.add("material", c.material.name);
+  fp.add("contact.youngs_modulus", s.youngs_modulus, "Pa");
+  fp.add("contact.poisson_ratio", s.poisson_ratio);
+  fp.add("contact.restitution", s.restitution);
+  fp.add("contact.friction_pp", s.friction_pp);
+  fp.add("contact.friction_floor", s.friction_floor);
+  fp.add("contact.friction_cone", s.friction_cone);
+  fp.add("contact.rolling_shape_chi", s.chi);
+  fp.add("contact.rolling_model", std::string(to_string(s.rolling)));
+  fp.add("contact.twisting_model", std::string(to_string(s.twisting)));
+  fp.add("contact.epsd3_mu_r", s.epsd3_mu_r);
+  fp.add("contact.epsd3_stiffness", s.epsd3_stiffness);
+  fp.add("contact.epsd3_damping", s.epsd3_damping);
+  fp.add("contact.cohesion", s.cohesion, "Pa");
+  fp.add("contact.bond_range", s.bond_range);
+  fp.add("particles.density", c.particles.density, "kg/m3");
+  fp.add("run.timestep", c.run.timestep, "s");
+  fp.add("run.gravity", c.run.gravity, "m/s2");
+  fp.add("run.skin", c.run.skin, "m");
+}
+
+/// The grain sizes (pack and repose draw them from the case).
+void add_grains(Fingerprint& fp, const DemCase& c) {
+  fp.add("particles.diameters", c.particles.diameters, "m");
+  fp.add("particles.mix_ratio", c.particles.mix_ratio);
+}
+
+// The checkpoint envelope shared by pack, repose and penetrate (kCheckpointVersion 3):
+//   magic '\0' | version u32 | fingerprint (u64 length, text) | the workflow's records |
 //   System::serialize | FNV-1a checksum u64 of every preceding byte.
-// The fingerprint starts with the command for pack and repose ("pack|", "repose|"), so a
-// checkpoint of one command is refused by another.
+// The fingerprint (Fingerprint::text) starts with the command, so a checkpoint of one command
+// is refused by another.
 class CheckpointWriter {
  public:
-  explicit CheckpointWriter(const std::string& fingerprint) : out_(kCheckpointMagic) {
+  explicit CheckpointWriter(const Fingerprint& fp) : out_(kCheckpointMagic) {
     out_.push_back('\0');
     put(kCheckpointVersion);
-    put(static_cast<std::uint64_t>(fingerprint.size()));
-    out_ += fingerprint;
+    const std::string text = fp.text();
+    put(static_cast<std::uint64_t>(text.size()));
+    out_ += text;
   }
   template <class T>
   void put(const T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
     out_.append(reinterpret_cast<const char*>(&v), sizeof(v));
   }
+  void put_text(const std::string& t) { out_ += t; }
   /// Appends the system state and the checksum, then writes the file atomically.
   void finish(const std::filesystem::path& path, const System& sys) {
     sys.serialize(out_);
@@ -173,9 +295,10 @@ class CheckpointWriter {
 class CheckpointReader {
  public:
   /// Reads `path` and checks its magic, version and checksum (FileError naming the file) and
-  /// its fingerprint (InputError: "belongs to another <what>").
-  CheckpointReader(const std::filesystem::path& path, const std::string& fingerprint,
-                   const std::string& what)
+  /// its fingerprint against `expected` (InputError naming the first input that differs, with
+  /// its two values; the keys in `allowed` may differ: changes() lists them).
+  CheckpointReader(const std::filesystem::path& path, const Fingerprint& expected,
+                   const std::vector<std::string>& allowed = {})
       : in_(read_text_file(path)), where_(path.string() + ": ") {
     const std::string magic(kCheckpointMagic);
     if (in_.size() < magic.size() + 1 || in_.compare(0, magic.size(), magic) != 0 ||
@@ -202,7 +325,7 @@ class CheckpointReader {
     if (len > end_ - pos_) throw FileError(where_ + "checkpoint is corrupted (fingerprint past its end)");
     const std::string fp = in_.substr(pos_, len);
     pos_ += len;
-    if (fp != fingerprint) throw InputError(where_ + "checkpoint belongs to another " + what + " (" + fp + ")");
+    changes_ = expected.compare(fp, allowed, where_);
   }
   template <class T>
   void get(T& v) {
@@ -211,8 +334,17 @@ class CheckpointReader {
     std::memcpy(&v, in_.data() + pos_, sizeof(v));
     pos_ += sizeof(v);
   }
+  /// `n` bytes of text (n <= left()).
+  std::string get_text(std::size_t n) {
+    if (n > end_ - pos_) throw FileError(where_ + "checkpoint is corrupted (record past its end)");
+    std::string t = in_.substr(pos_, n);
+    pos_ += n;
+    return t;
+  }
   [[nodiscard]] std::size_t left() const { return end_ - pos_; }
   [[nodiscard]] const std::string& where() const { return where_; }
+  /// The inputs in `allowed` that differ from the checkpoint's.
+  [[nodiscard]] const std::vector<Fingerprint::Change>& changes() const { return changes_; }
   /// The system state (into a System built with the run's contact model); nothing may follow.
   void read_system(System& sys) {
     try {
@@ -227,6 +359,7 @@ class CheckpointReader {
   std::string in_;
   std::string where_;
   std::size_t pos_ = 0, end_ = 0;
+  std::vector<Fingerprint::Change> changes_;
 };
 
 std::int64_t steps_between(double interval, double dt) {
@@ -312,11 +445,22 @@ Particles random_insertion(const DemCase& c, std::size_t count, double height, s
 
 namespace {
 
-std::string pack_fingerprint(const DemCase& c, std::size_t inserted) {
-  return "pack|" + c.name + "|" + std::to_string(inserted) + "|" + std::to_string(c.pack.seed) + "|" +
-         format_number(c.run.timestep) + "|" + packing_model(c).describe() + "|" +
-         material_model(c).describe() + "|" + format_number(c.box.layer_height) + "|" +
-         format_number(c.pack.rest_velocity);
+Fingerprint pack_fingerprint(const DemCase& c, std::size_t inserted) {
+  Fingerprint fp("pack");
+  add_physics(fp, c);
+  add_grains(fp, c);
+  fp.add("inserted", std::to_string(inserted));
+  fp.add("pack.seed", std::to_string(c.pack.seed));
+  fp.add("pack.friction", c.pack.friction);
+  fp.add("pack.chi", c.pack.chi);
+  fp.add("pack.rest_velocity", c.pack.rest_velocity, "m/s");
+  fp.add("pack.min_relax_time", c.pack.min_relax_time, "s");
+  fp.add("pack.max_time", c.pack.max_time, "s");
+  fp.add("box.width_x", c.box.width_x, "m");
+  fp.add("box.width_y", c.box.width_y, "m");
+  fp.add("box.height", c.box.height, "m");
+  fp.add("box.layer_height", c.box.layer_height, "m");
+  return fp;
 }
 
 }  // namespace
@@ -341,12 +485,12 @@ PackResult pack(const DemCase& c, const RunControl& ctl, const ResumeOptions& op
   const std::array<ContactModel, kPhases> models{packing_model(c), material_model(c), material_model(c)};
   const std::array<std::string, kPhases> names{"pack: settle", "pack: relax", "pack: relax after trim"};
   const std::array<double, kPhases> min_time{0.0, c.pack.min_relax_time, c.pack.min_relax_time};
-  const std::string fp = pack_fingerprint(c, res.inserted);
+  const Fingerprint fp = pack_fingerprint(c, res.inserted);
   std::uint32_t phase = 0;
   std::int64_t k0 = 0;
   std::optional<System> sys;
   if (opt.resume_dir) {
-    CheckpointReader in(*opt.resume_dir / "checkpoint.bin", fp, "case or run (this is dem pack)");
+    CheckpointReader in(*opt.resume_dir / "checkpoint.bin", fp);
     in.get(phase);
     in.get(k0);
     if (phase >= kPhases || k0 < 1)
@@ -419,11 +563,20 @@ PackResult pack(const DemCase& c, const RunControl& ctl, const ResumeOptions& op
 
 namespace {
 
-std::string repose_fingerprint(const DemCase& c) {
-  return "repose|" + c.name + "|" + std::to_string(c.repose.particles) + "|" + std::to_string(c.pack.seed) +
-         "|" + format_number(c.run.timestep) + "|" + material_model(c).describe() + "|" +
-         format_number(c.repose.disk_radius) + "|" + format_number(c.repose.pour_height) + "|" +
-         format_number(c.repose.pour_radius) + "|" + format_number(c.pack.rest_velocity);
+Fingerprint repose_fingerprint(const DemCase& c) {
+  Fingerprint fp("repose");
+  add_physics(fp, c);
+  add_grains(fp, c);
+  fp.add("repose.particles", std::to_string(c.repose.particles));
+  fp.add("repose.disk_radius", c.repose.disk_radius, "m");
+  fp.add("repose.pour_height", c.repose.pour_height, "m");
+  fp.add("repose.pour_radius", c.repose.pour_radius, "m");
+  if (c.repose.drop_height) fp.add("repose.drop_height", *c.repose.drop_height, "m");
+  else fp.add("repose.drop_height", "none");
+  fp.add("pack.seed", std::to_string(c.pack.seed));
+  fp.add("pack.rest_velocity", c.pack.rest_velocity, "m/s");
+  fp.add("pack.max_time", c.pack.max_time, "s");
+  return fp;
 }
 
 }  // namespace
@@ -562,9 +715,9 @@ ReposeResult repose(const DemCase& c, const RunControl& ctl, const ResumeOptions
   };
   // A checkpoint holds the generator, the pour counters and the system; the setup above
   // (sites, sizes, base layer) is redone on resume, the system state then replaces it.
-  const std::string fp = repose_fingerprint(c);
+  const Fingerprint fp = repose_fingerprint(c);
   if (opt.resume_dir) {
-    CheckpointReader in(*opt.resume_dir / "checkpoint.bin", fp, "case or run (this is dem repose)");
+    CheckpointReader in(*opt.resume_dir / "checkpoint.bin", fp);
     std::uint64_t next64 = 0;
     in.get(rng.s);
     in.get(next64);
@@ -712,20 +865,53 @@ namespace {
 struct PenetrateState {
   double free_surface = 0.0;
   std::int64_t relax_steps = 0, total_steps = 0, row_steps = 0, done = 0;
+  // sums of the samples since the last row (a run that reaches its stop depth between two rows
+  // writes the partial row into force_depth.csv only: the checkpoint keeps the sums, so that a
+  // run extended to a later stop depth continues exactly as a longer run would)
   double sum_fx = 0.0, sum_fy = 0.0, sum_fz = 0.0;
   std::int64_t samples = 0;
   std::vector<ForceRow> rows;
+  // The changes --allow-change accepted on earlier resumes, oldest first: "key\tfrom\tto\n".
+  std::string changes;
 };
 
-std::string fingerprint(const DemCase& c, std::size_t n) {
-  return c.name + "|" + std::to_string(n) + "|" + format_number(c.run.timestep) + "|" +
-         material_model(c).describe() + "|" + format_number(c.cone.radius) + "|" +
-         format_number(c.cone.half_angle) + "|" + format_number(c.cone.speed);
+// The layer as read (box, ids, radii, positions): FNV-1a of their bytes, in hex.
+std::string layer_hash(const Layer& layer) {
+  std::string bytes;
+  auto add = [&bytes](const auto& v) {
+    bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0]));
+  };
+  add(std::array{layer.width_x, layer.width_y});
+  add(layer.id); add(layer.radius); add(layer.x); add(layer.y); add(layer.z);
+  std::array<char, 17> hex{};
+  const auto r = std::to_chars(hex.data(), hex.data() + 16, fnv1a64(bytes), 16);
+  return "fnv1a64 " + std::string(hex.data(), r.ptr);
 }
 
-void write_checkpoint(const std::filesystem::path& path, const DemCase& c, const System& sys,
+// The stop depth comes last: the one input --allow-change stop_depth lets a resume change.
+constexpr char kStopDepthKey[] = "cone.stop_depth";
+
+Fingerprint penetrate_fingerprint(const DemCase& c, const Layer& layer, double stop) {
+  Fingerprint fp("penetrate");
+  add_physics(fp, c);
+  fp.add("layer.particles", std::to_string(layer.id.size()));
+  fp.add("layer.content", layer_hash(layer));
+  fp.add("cone.half_angle", c.cone.half_angle, "rad");
+  fp.add("cone.radius", c.cone.radius, "m");
+  fp.add("cone.shaft_length", c.cone.shaft_length, "m");
+  fp.add("cone.speed", c.cone.speed, "m/s");
+  fp.add("cone.gap", c.cone.gap, "m");
+  fp.add("cone.relax_time", c.cone.relax_time, "s");
+  fp.add("run.force_interval", c.run.force_interval, "m");
+  fp.add(kStopDepthKey, stop, "m");
+  return fp;
+}
+
+void write_checkpoint(const std::filesystem::path& path, const Fingerprint& fp, const System& sys,
                       const PenetrateState& st) {
-  CheckpointWriter w(fingerprint(c, sys.particles().size()));
+  CheckpointWriter w(fp);
+  w.put(static_cast<std::uint64_t>(st.changes.size()));
+  w.put_text(st.changes);
   w.put(st.free_surface); w.put(st.relax_steps); w.put(st.total_steps); w.put(st.row_steps); w.put(st.done);
   w.put(st.sum_fx); w.put(st.sum_fy); w.put(st.sum_fz); w.put(st.samples);
   w.put(static_cast<std::uint64_t>(st.rows.size()));
@@ -733,10 +919,16 @@ void write_checkpoint(const std::filesystem::path& path, const DemCase& c, const
   w.finish(path, sys);
 }
 
-void read_checkpoint(const std::filesystem::path& path, const DemCase& c, System& sys,
-                     PenetrateState& st) {
+/// Restores the state; returns the allowed differences of the fingerprint.
+std::vector<Fingerprint::Change> read_checkpoint(const std::filesystem::path& path, const Fingerprint& fp,
+                                                 const std::vector<std::string>& allowed, System& sys,
+                                                 PenetrateState& st) {
   const std::size_t n_layer = sys.particles().size();
-  CheckpointReader in(path, fingerprint(c, n_layer), "case or layer");
+  CheckpointReader in(path, fp, allowed);
+  std::uint64_t nchanges = 0;
+  in.get(nchanges);
+  if (nchanges > in.left()) throw FileError(in.where() + "checkpoint is corrupted (change log past its end)");
+  st.changes = in.get_text(static_cast<std::size_t>(nchanges));
   in.get(st.free_surface); in.get(st.relax_steps); in.get(st.total_steps);
   in.get(st.row_steps); in.get(st.done);
   in.get(st.sum_fx); in.get(st.sum_fy); in.get(st.sum_fz); in.get(st.samples);
@@ -754,6 +946,35 @@ void read_checkpoint(const std::filesystem::path& path, const DemCase& c, System
     throw InputError(in.where() + "checkpoint belongs to another case or layer (" +
                      std::to_string(sys.particles().size()) + " particles, the layer has " +
                      std::to_string(n_layer) + ")");
+  return in.changes();
+}
+
+/// The change log of PenetrateState as JSON: [{"parameter", "from", "to"}, ...], oldest first.
+nlohmann::json change_log_json(const std::string& log) {
+  nlohmann::json out = nlohmann::json::array();
+  std::size_t at = 0;
+  while (at < log.size()) {
+    const std::size_t eol = std::min(log.find('\n', at), log.size());
+    const std::string line = log.substr(at, eol - at);
+    at = eol + 1;
+    const std::size_t t1 = line.find('\t'), t2 = t1 == std::string::npos ? t1 : line.find('\t', t1 + 1);
+    if (t2 == std::string::npos) continue;  // (only written by write_checkpoint: not reached)
+    out.push_back({{"parameter", line.substr(0, t1)},
+                   {"from", line.substr(t1 + 1, t2 - t1 - 1)},
+                   {"to", line.substr(t2 + 1)}});
+  }
+  return out;
+}
+
+/// The keys of the fingerprint that `names` (--allow-change) lets a resume change.
+std::vector<std::string> allowed_changes(const std::vector<std::string>& names) {
+  std::vector<std::string> keys;
+  for (const auto& name : names) {
+    if (name != "stop_depth")
+      throw InputError("--allow-change " + name + ": only stop_depth may change when a run is resumed");
+    keys.emplace_back(kStopDepthKey);
+  }
+  return keys;
 }
 
 void write_rows(const std::filesystem::path& path, const std::vector<ForceRow>& rows) {
@@ -772,10 +993,12 @@ void write_rows(const std::filesystem::path& path, const std::vector<ForceRow>& 
 
 }  // namespace
 
-void verify_checkpoint(const std::filesystem::path& path, const DemCase& c, const Layer& layer) {
+void verify_checkpoint(const std::filesystem::path& path, const DemCase& c, const Layer& layer,
+                       const PenetrateOptions& opt) {
   System sys(system_config(c, 1), material_model(c), particles_from_layer(layer, c.particles.density));
   PenetrateState st;
-  read_checkpoint(path, c, sys, st);
+  (void)read_checkpoint(path, penetrate_fingerprint(c, layer, opt.stop_depth.value_or(c.cone.final_depth())),
+                        allowed_changes(opt.allow_change), sys, st);
 }
 
 PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl& ctl,
@@ -785,19 +1008,35 @@ PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl
     throw InputError("layer box " + format_number(layer.width_x * 1e3) + " x " +
                      format_number(layer.width_y * 1e3) + " mm differs from the case's box.width_x/y " +
                      format_number(c.box.width_x * 1e3) + " x " + format_number(c.box.width_y * 1e3) + " mm");
+  const std::vector<std::string> allowed = allowed_changes(opt.allow_change);
+  if (!allowed.empty() && !opt.resume_dir) throw InputError("--allow-change applies to a resumed run: add --resume DIR");
   const ContactModel model = material_model(c);
   System sys(system_config(c, ctl.threads), model, particles_from_layer(layer, c.particles.density));
   PenetrateState st;
   const double dt = c.run.timestep;
   const double stop = opt.stop_depth.value_or(c.cone.final_depth());
   const double travel_per_step = c.cone.speed * dt;
+  const Fingerprint fp = penetrate_fingerprint(c, layer, stop);
+  auto steps_to = [&](double depth) {  // the step that takes the tip to `depth`
+    return st.relax_steps + static_cast<std::int64_t>(std::ceil((c.cone.gap + depth) / travel_per_step - 1e-9));
+  };
   ConeGeometry geom{c.cone.half_angle, c.cone.radius, c.cone.shaft_length};
   if (opt.resume_dir) {
-    read_checkpoint(*opt.resume_dir / "checkpoint.bin", c, sys, st);
+    const std::filesystem::path ckin = *opt.resume_dir / "checkpoint.bin";
+    for (const auto& ch : read_checkpoint(ckin, fp, allowed, sys, st)) {
+      // only the stop depth may differ: the steps done stay, the end moves
+      const std::int64_t total = steps_to(stop);
+      if (total < st.done)
+        throw InputError(ckin.string() + ": --allow-change stop_depth: the run has passed the new stop depth " +
+                         format_number(stop * 1e3) + " mm (" + std::to_string(st.done) + " of its steps done, the new end is step " +
+                         std::to_string(total) + ")");
+      st.total_steps = total;
+      st.changes += ch.key + "\t" + ch.was + "\t" + ch.now + "\n";
+    }
   } else {
     st.free_surface = layer_stats(sys.particles(), c.box.width_x, c.box.width_y).free_surface;
     st.relax_steps = std::llround(c.cone.relax_time / dt);
-    st.total_steps = st.relax_steps + static_cast<std::int64_t>(std::ceil((c.cone.gap + stop) / travel_per_step - 1e-9));
+    st.total_steps = steps_to(stop);
     st.row_steps = std::max<std::int64_t>(1, std::llround(c.run.force_interval / travel_per_step));
   }
   const auto ck_steps = steps_between(c.run.checkpoint_interval, dt);
@@ -833,7 +1072,7 @@ PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl
       st.sum_fx += cs.force.x; st.sum_fy += cs.force.y; st.sum_fz += cs.force.z;
       ++st.samples;
       const std::int64_t moved = st.done - st.relax_steps;
-      if (moved % st.row_steps == 0 || st.done == st.total_steps) {
+      if (moved % st.row_steps == 0) {
         const double inv = 1.0 / static_cast<double>(st.samples);
         st.rows.push_back({st.free_surface - cs.tip.z, st.sum_fz * inv, st.sum_fx * inv,
                            st.sum_fy * inv, static_cast<double>(moved) * dt});
@@ -845,16 +1084,24 @@ PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl
       write_vtp(ctl.out_dir / ("particles_" + std::to_string(st.done) + ".vtp"), sys.particles());
     const bool stop_now = ctl.stop_requested && ctl.stop_requested();
     if (st.done % ck_steps == 0 || stop_now) {
-      write_checkpoint(ck, c, sys, st);
+      write_checkpoint(ck, fp, sys, st);
       write_rows(ctl.out_dir / "force_depth.csv", st.rows);
     }
     if (stop_now) { res.interrupted = true; break; }
     rep.tick(st.done, sys.particles().size());
   }
   const double loop_s = seconds_since(loop_t0);
-  if (!res.interrupted) write_checkpoint(ck, c, sys, st);
-  write_rows(ctl.out_dir / "force_depth.csv", st.rows);
   res.rows = st.rows;
+  if (!res.interrupted) {
+    write_checkpoint(ck, fp, sys, st);
+    // the last row: the samples since the previous row, at the stop depth
+    if (st.samples > 0 && sys.cone()) {
+      const double inv = 1.0 / static_cast<double>(st.samples);
+      res.rows.push_back({st.free_surface - sys.cone()->tip.z, st.sum_fz * inv, st.sum_fx * inv,
+                          st.sum_fy * inv, static_cast<double>(st.done - st.relax_steps) * dt});
+    }
+  }
+  write_rows(ctl.out_dir / "force_depth.csv", res.rows);
   res.steps = st.done;
   res.wall_seconds = seconds_since(t0);
   res.particles = sys.particles().size();
@@ -869,6 +1116,7 @@ PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl
                  {"particles", res.particles},
                  {"free_surface_m", st.free_surface},
                  {"stop_depth_m", stop},
+                 {"changed_on_resume", change_log_json(st.changes)},
                  {"steps_done", st.done},
                  {"steps_total", st.total_steps},
                  {"steps_this_run", st.done - first},
@@ -881,9 +1129,9 @@ PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl
                  {"memory_bytes_per_particle",
                   res.particles ? static_cast<double>(res.memory_bytes) / static_cast<double>(res.particles) : 0.0},
                  {"neighbour_rebuilds", sys.rebuilds()},
-                 {"rows", st.rows.size()},
-                 {"final_F_z_N", st.rows.empty() ? 0.0 : st.rows.back().fz},
-                 {"final_depth_m", st.rows.empty() ? 0.0 : st.rows.back().depth},
+                 {"rows", res.rows.size()},
+                 {"final_F_z_N", res.rows.empty() ? 0.0 : res.rows.back().fz},
+                 {"final_depth_m", res.rows.empty() ? 0.0 : res.rows.back().depth},
                  {"warnings", c.warnings}};
   write_file_atomic(ctl.out_dir / "summary.json", res.summary.dump(2) + "\n");
   return res;

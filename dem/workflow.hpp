@@ -37,10 +37,17 @@ struct RunControl {
 // (magic, version, fingerprint, workflow records, System state, checksum) serves `pack`,
 // `repose` and `penetrate`; the fingerprint names the command, so one run's checkpoint is
 // refused by another.
-inline constexpr std::uint32_t kCheckpointVersion = 2;
+// 3: the fingerprint is a list of "key = value" lines, one per input that shapes the run's
+// trajectory (contact law, material, gravity, time step, skin, grains, box, cone, stop depth,
+// force interval, the layer's content), compared key by key on --resume; a penetration
+// checkpoint also logs the changes --allow-change accepted, and the one written at the end
+// keeps the samples of a last, partial force row instead of that row.
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 
 /// Where a run continues from: `resume_dir`/checkpoint.bin (written by the same command on the
-/// same case), or a fresh start.
+/// same case), or a fresh start. A resume is refused (InputError naming the first input that
+/// differs, with both values) unless every input that shapes the trajectory is the same; the
+/// thread count is not one of them (results do not depend on it).
 struct ResumeOptions {
   std::optional<std::filesystem::path> resume_dir;
 };
@@ -121,6 +128,10 @@ struct PenetrateOptions {
   // Tip depths at which out_dir/snapshot_<depth>mm.bin is written (dem/snapshot.hpp), with
   // the contacts of that step's force evaluation; each must be in (0, stop depth].
   std::vector<double> snapshot_depths;
+  // Inputs a resume may change (--allow-change): only "stop_depth", to a depth the run has
+  // not passed (a longer or shorter stroke; the steps done stay as they are). summary.json
+  // lists every accepted change under "changed_on_resume".
+  std::vector<std::string> allow_change;
 };
 
 /// `granpen dem penetrate`: the cone at constant speed into `layer` until fully buried (or
@@ -132,6 +143,7 @@ PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl
 /// --resume does first; also the fuzz target fuzz/checkpoint_fuzz.cpp). Throws FileError naming
 /// the file on a truncated, corrupted or other-version checkpoint, InputError on one of
 /// another case or layer.
-void verify_checkpoint(const std::filesystem::path& path, const DemCase& c, const Layer& layer);
+void verify_checkpoint(const std::filesystem::path& path, const DemCase& c, const Layer& layer,
+                       const PenetrateOptions& opt = {});
 
 }  // namespace granpen::dem

@@ -6,7 +6,8 @@
 # (fuzz/corpus/resume/pack.ckpt, repose.ckpt): the last checkpoints of `dem pack` on
 # fuzz/data/pack_tiny.toml and `dem repose` on fuzz/data/repose_tiny.toml, and
 # repose_midpour.ckpt, one from the middle of the pour. Re-run after a checkpoint or snapshot format change
-# (dem/workflow.hpp kCheckpointVersion, dem/snapshot.hpp kSnapshotVersion).
+# (dem/workflow.hpp kCheckpointVersion, dem/snapshot.hpp kSnapshotVersion); the kept crash inputs
+# of the resume target then get the new seeds' headers (fuzz/reheader_kept_inputs.py).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 granpen=${1:?usage: fuzz/make_checkpoint_seed.sh path/to/granpen}
@@ -34,3 +35,4 @@ cp "$tmp/midpour/checkpoint.bin" "$here/corpus/resume/repose_midpour.ckpt"
 cp "$tmp/pack/checkpoint.bin" "$here/corpus/resume/pack.ckpt"
 cp "$tmp/repose/checkpoint.bin" "$here/corpus/resume/repose.ckpt"
 ls -l "$here/corpus/checkpoint/run.ckpt" "$here/corpus/snapshot/case20_0.5mm.bin" "$here"/corpus/resume/*.ckpt
+python3 "$here/reheader_kept_inputs.py"

@@ -197,7 +197,7 @@ TEST_F(CheckpointRefusal, CorruptedTruncatedOldVersionOtherCaseOtherCommand) {
     ADD_FAILURE() << "a pack checkpoint was accepted by repose";
   } catch (const InputError& e) {
     EXPECT_THAT(std::string(e.what()), HasSubstr("this is dem repose"));
-    EXPECT_THAT(std::string(e.what()), HasSubstr("pack|"));
+    EXPECT_THAT(std::string(e.what()), HasSubstr("another command (dem pack)"));
   }
 }
 

@@ -88,7 +88,7 @@ TEST(FuzzReplay, ResumeSeedsAreAcceptedByTheirCommand) {
   const dem::PackResult p = dem::pack(dem::load_case(data / "pack_tiny.toml"), ctl, opt);
   EXPECT_TRUE(p.resumed);
   EXPECT_TRUE(p.interrupted);
-  EXPECT_EQ(p.kept, 37u);  // the seed is from the end of the packing: 45 inserted, 37 kept
+  EXPECT_EQ(p.kept, 38u);  // the seed is from the end of the packing: 45 inserted, 38 kept
   fs::copy_file(corpus / "repose.ckpt", dir / "checkpoint.bin", fs::copy_options::overwrite_existing);
   const dem::ReposeResult r = dem::repose(dem::load_case(data / "repose_tiny.toml"), ctl, opt);
   EXPECT_TRUE(r.resumed);
