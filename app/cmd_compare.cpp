@@ -14,6 +14,7 @@
 #include <omp.h>
 
 #include "app/command.hpp"
+#include "app/threads.hpp"
 #include "compare/harness.hpp"
 #include "compare/report.hpp"
 #include "compare/study.hpp"
@@ -36,15 +37,14 @@ struct CompareOptions {
 int run(const CompareOptions& o) {
   const compare::Study study = compare::load_study(o.study);
   compare::check_study_files(study);  // before the output folder is created
-  if (o.threads < 0)
-    throw InputError("--threads = " + std::to_string(o.threads) + " must be >= 0 (0: all cores)");
+  const int threads = resolve_threads(o.threads);
   const std::filesystem::path out = o.out_dir.empty() ? "compare-" + study.name : o.out_dir;
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec) throw FileError("cannot create output folder '" + out.string() + "': " + ec.message());
   compare::HarnessControl ctl;
   ctl.out_dir = out;
-  ctl.threads = o.threads > 0 ? o.threads : omp_get_max_threads();
+  ctl.threads = threads;
   ctl.stop_requested = [] { return g_stop.load(); };
   std::signal(SIGINT, on_compare_signal);
   std::signal(SIGTERM, on_compare_signal);

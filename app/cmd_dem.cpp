@@ -18,6 +18,7 @@
 #include "app/cmd_dem_export.hpp"
 #include "app/command.hpp"
 #include "app/options.hpp"
+#include "app/threads.hpp"
 #include "core/error.hpp"
 #include "dem/case.hpp"
 #include "dem/layer.hpp"
@@ -37,14 +38,13 @@ struct DemOptions {
   std::string case_file, layer, out = ".", resume, dump, snapshot_depths;
   int threads = 0;
   std::optional<double> depth;
+  std::vector<std::string> allow_change;
   bool quiet = false;
 };
 
 dem::RunControl control(const DemOptions& o) {
-  if (o.threads < 0)
-    throw InputError("--threads = " + std::to_string(o.threads) + " must be >= 0 (0: all cores)");
   dem::RunControl ctl;
-  ctl.threads = o.threads > 0 ? o.threads : omp_get_max_threads();
+  ctl.threads = resolve_threads(o.threads);
   std::filesystem::create_directories(o.out);
   ctl.out_dir = o.out;
   ctl.stop_requested = [] { return g_stop.load(); };
@@ -104,6 +104,7 @@ int run_penetrate(const DemOptions& o) {
   dem::PenetrateOptions opt;
   opt.stop_depth = o.depth;
   if (!o.resume.empty()) opt.resume_dir = o.resume;
+  opt.allow_change = o.allow_change;
   if (!o.snapshot_depths.empty())
     opt.snapshot_depths = dem::parse_snapshot_depths(o.snapshot_depths, o.depth.value_or(c.cone.final_depth()));
   const dem::PenetrateResult r = dem::penetrate(c, layer, ctl, opt);
@@ -166,6 +167,9 @@ const Registration reg{"dem", 40, [](CLI::App& parent) -> Runner {
   pe->add_option("--layer", o->layer, "layer dump (granpen dem pack or LIGGGHTS: id type radius x y z)");
   pe->add_option("--resume", o->resume, "continue the run checkpointed in this folder");
   add_quantity(pe, "--depth", o->depth, kDepth);
+  pe->add_option("--allow-change", o->allow_change,
+                 "with --resume: inputs that may differ from the checkpoint's (only stop_depth: a depth "
+                 "not yet reached; summary.json records the change)");
   pe->add_option("--snapshot-depths", o->snapshot_depths,
                  "tip depths (e.g. 5mm,10mm) at which DIR/snapshot_<depth>mm.bin is written (granpen fields)");
   common(pe);

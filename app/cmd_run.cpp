@@ -30,6 +30,7 @@
 #include <omp.h>
 
 #include "app/command.hpp"
+#include "app/threads.hpp"
 #include "app/model_job.hpp"
 #include "compare/harness.hpp"
 #include "compare/report.hpp"
@@ -166,8 +167,7 @@ std::string describe(const Material& m, const wgmalt::Cone& cone, double cohesio
 int run(const RunOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::filesystem::path out(o.out_dir);
-  if (o.threads < 0)
-    throw InputError("--threads = " + std::to_string(o.threads) + " must be >= 0 (0: all cores)");
+  const int threads = resolve_threads(o.threads);
   // A user study is read (and refused if bad) before anything is written.
   std::optional<compare::Study> user_study;
   if (!o.study.empty()) user_study = compare::load_study(o.study);
@@ -233,7 +233,7 @@ int run(const RunOptions& o) {
   }
   compare::HarnessControl ctl;
   ctl.out_dir = out;
-  ctl.threads = o.threads > 0 ? o.threads : omp_get_max_threads();
+  ctl.threads = threads;
   ctl.stop_requested = [] { return g_stop.load(); };
   std::signal(SIGINT, on_run_signal);
   std::signal(SIGTERM, on_run_signal);
