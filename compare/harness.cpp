@@ -11,6 +11,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/hash.hpp"
+#include "core/input_file.hpp"
 #include "core/units.hpp"
 #include "core/version.hpp"
 #include "dem/case.hpp"
@@ -110,7 +111,7 @@ std::filesystem::path layer_for(const dem::DemCase& dc, const std::string& case_
 
 RunResult dem_run(const StudyCase& c, double cohesion, const HarnessControl& ctl,
                   StudyResult& totals) {
-  const std::string case_text = read_text_file(*c.dem_case);
+  const std::string case_text = read_input_text(*c.dem_case, kMaxTextInputBytes, "case file");
   dem::DemCase dc = dem::load_case(*c.dem_case);
   if (dc.material.name != c.material.name)
     throw InputError("case '" + c.name + "': material '" + c.material.name +

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 #include "core/toml_reader.hpp"
 #include "core/units.hpp"
 
@@ -160,7 +160,7 @@ Study parse_study(const std::string& text, const std::string& source,
 }
 
 Study load_study(const std::filesystem::path& path) {
-  const std::string text = read_text_file(path);
+  const std::string text = read_input_text(path, kMaxTextInputBytes, "study file");
   return parse_study(text, path.string(), path.parent_path());
 }
 

@@ -3,28 +3,33 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 
 namespace granpen {
 namespace {
 
-std::string strip(const std::string& s) {
+std::string_view strip_view(std::string_view s) {
   std::size_t a = 0, b = s.size();
   while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
   while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
   return s.substr(a, b - a);
 }
 
-std::vector<std::string> split_fields(const std::string& line) {
-  std::vector<std::string> out;
-  std::string field;
-  std::istringstream ss(line);
-  while (std::getline(ss, field, ',')) out.push_back(strip(field));
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
+std::string strip(const std::string& s) { return std::string(strip_view(s)); }
+
+// Calls f(field, index) for each comma-separated field of `s` (stripped); returns the count.
+template <class F>
+std::size_t for_each_field(std::string_view s, F&& f) {
+  std::size_t j = 0;
+  for (std::size_t pos = 0;; ++j) {
+    const std::size_t comma = s.find(',', pos);
+    f(strip_view(s.substr(pos, comma == std::string_view::npos ? s.npos : comma - pos)), j);
+    if (comma == std::string_view::npos) return j + 1;
+    pos = comma + 1;
+  }
 }
 
 }  // namespace
@@ -58,52 +63,104 @@ void write_csv(const std::filesystem::path& path, const Table& table) {
   write_file_atomic(path, to_csv(table));
 }
 
-Table parse_csv(const std::string& text, const std::string& source) {
-  Table table;
-  std::istringstream in(text);
-  std::string line;
-  std::size_t lineno = 0;
-  bool have_header = false;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const std::string s = strip(line);
-    if (s.empty() || s.front() == '#') continue;
-    if (s.find('\0') != std::string::npos)
-      throw FileError(source + ":" + std::to_string(lineno) + ": binary data in a CSV file");
-    auto fields = split_fields(s);
-    if (!have_header) {
-      table.names = fields;
-      table.columns.assign(fields.size(), {});
-      have_header = true;
-      continue;
+namespace {
+
+// Builds a Table from CSV lines fed one at a time, keeping only the picked columns.
+class CsvBuilder {
+ public:
+  CsvBuilder(const std::string& source, const ColumnPicker& pick) : source_(source), pick_(pick) {}
+
+  void line(std::string_view raw, std::size_t lineno) {
+    const std::string_view s = strip_view(raw);
+    if (s.empty() || s.front() == '#') return;
+    if (s.find('\0') != std::string_view::npos)
+      throw FileError(where(lineno) + "binary data in a CSV file");
+    if (!have_header_) {
+      header(s);
+      return;
     }
-    if (fields.size() != table.names.size())
-      throw FileError(source + ":" + std::to_string(lineno) + ": expected " +
-                      std::to_string(table.names.size()) + " fields, found " +
-                      std::to_string(fields.size()));
-    for (std::size_t j = 0; j < fields.size(); ++j) {
-      const std::string& f = fields[j];
-      double v = 0.0;
-      const char* b = f.data();
-      const char* e = f.data() + f.size();
-      if (b != e && *b == '+') ++b;
-      auto [ptr, ec] = std::from_chars(b, e, v);
-      if (ec != std::errc{} || ptr != e || b == e)
-        throw FileError(source + ":" + std::to_string(lineno) + ": field " + std::to_string(j + 1) +
-                        " ('" + table.names[j] + "') = '" + f + "' is not a number");
-      if (!std::isfinite(v))
-        throw FileError(source + ":" + std::to_string(lineno) + ": field " + std::to_string(j + 1) +
-                        " ('" + table.names[j] + "') = '" + f + "' is not finite");
-      table.columns[j].push_back(v);
-    }
+    const std::size_t fields = for_each_field(s, [&](std::string_view f, std::size_t j) {
+      if (j >= header_.size()) return;
+      const double v = number(f, j, lineno);
+      if (slot_[j] != kDropped) table_.columns[slot_[j]].push_back(v);
+    });
+    if (fields != header_.size())
+      throw FileError(where(lineno) + "expected " + std::to_string(header_.size()) +
+                      " fields, found " + std::to_string(fields));
   }
-  if (!have_header) throw FileError(source + ": empty CSV file (no header line)");
-  return table;
+
+  Table finish() {
+    if (!have_header_) throw FileError(source_ + ": empty CSV file (no header line)");
+    return std::move(table_);
+  }
+
+ private:
+  static constexpr std::size_t kDropped = static_cast<std::size_t>(-1);
+
+  [[nodiscard]] std::string where(std::size_t lineno) const {
+    return source_ + ":" + std::to_string(lineno) + ": ";
+  }
+
+  void header(std::string_view s) {
+    for_each_field(s, [&](std::string_view f, std::size_t) { header_.emplace_back(f); });
+    std::vector<std::size_t> keep(header_.size());
+    for (std::size_t j = 0; j < keep.size(); ++j) keep[j] = j;
+    if (pick_) keep = pick_(header_);
+    slot_.assign(header_.size(), kDropped);
+    for (std::size_t k = 0; k < keep.size(); ++k) {
+      if (slot_.at(keep[k]) != kDropped)
+        throw InputError(source_ + ": column '" + header_[keep[k]] + "' is chosen twice");
+      slot_[keep[k]] = k;
+      table_.names.push_back(header_[keep[k]]);
+    }
+    table_.columns.assign(keep.size(), {});
+    have_header_ = true;
+  }
+
+  double number(std::string_view f, std::size_t j, std::size_t lineno) const {
+    double v = 0.0;
+    const char* b = f.data();
+    const char* e = f.data() + f.size();
+    if (b != e && *b == '+') ++b;
+    auto [ptr, ec] = std::from_chars(b, e, v);
+    if (ec != std::errc{} || ptr != e || b == e)
+      throw FileError(where(lineno) + "field " + std::to_string(j + 1) + " ('" + header_[j] +
+                      "') = '" + std::string(f) + "' is not a number");
+    if (!std::isfinite(v))
+      throw FileError(where(lineno) + "field " + std::to_string(j + 1) + " ('" + header_[j] +
+                      "') = '" + std::string(f) + "' is not finite");
+    return v;
+  }
+
+  const std::string& source_;
+  const ColumnPicker& pick_;
+  bool have_header_ = false;
+  std::vector<std::string> header_;
+  std::vector<std::size_t> slot_;  // header column -> column of table_, or kDropped
+  Table table_;
+};
+
+}  // namespace
+
+namespace {
+
+template <class Lines>
+Table read_lines(Lines& lines, const std::string& source, const ColumnPicker& pick) {
+  CsvBuilder csv(source, pick);
+  for (std::string line; lines.next(line);) csv.line(line, lines.line_number());
+  return csv.finish();
 }
 
-Table read_csv(const std::filesystem::path& path) {
-  return parse_csv(read_text_file(path), path.string());
+}  // namespace
+
+Table parse_csv(std::string_view text, const std::string& source, const ColumnPicker& pick) {
+  TextLines lines(text);
+  return read_lines(lines, source, pick);
+}
+
+Table read_csv(const std::filesystem::path& path, const ColumnPicker& pick) {
+  LineReader lines(path, kMaxDataInputBytes, "CSV file");
+  return read_lines(lines, lines.source(), pick);
 }
 
 HeaderField split_header(const std::string& field) {
@@ -117,6 +174,25 @@ HeaderField split_header(const std::string& field) {
   const auto us = field.rfind('_');
   if (us == std::string::npos) return {field, ""};
   return {field.substr(0, us), field.substr(us + 1)};
+}
+
+std::optional<double> column_unit(const std::string& header, const std::string& flag_unit,
+                                  Dimension dim, const std::string& flag_name) {
+  const HeaderField h = split_header(header);
+  std::optional<double> from_header;
+  if (!h.unit.empty()) {
+    try {
+      from_header = unit_factor(h.unit, dim, header);
+    } catch (const InputError&) {  // not a unit of this dimension: the header names none
+    }
+  }
+  if (flag_unit.empty()) return from_header;
+  const double f = unit_factor(flag_unit, dim, flag_name);
+  if (from_header && *from_header != f)
+    throw InputError(flag_name + " = " + flag_unit + " contradicts the unit '" + h.unit +
+                     "' in the column header '" + header + "'; drop " + flag_name +
+                     " (the header's unit is used) or correct the header");
+  return f;
 }
 
 }  // namespace granpen

@@ -2,7 +2,10 @@
 // CSV curves: written with units in the header ("depth_m,F_wet_N"), read with units taken from
 // the header or given by the caller, every malformed line reported by number.
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/units.hpp"
@@ -25,12 +28,19 @@ std::string to_csv(const Table& table);
 /// Writes `table` to `path` atomically.
 void write_csv(const std::filesystem::path& path, const Table& table);
 
-/// Parses CSV text: one header line, then numeric rows; '#' lines and blank lines are skipped.
-/// Throws FileError "<source>:<line>: ..." on a short row, a non-number or a non-finite value.
-Table parse_csv(const std::string& text, const std::string& source);
+/// Chooses from the header the columns to keep: indices into `names`, in the order wanted.
+using ColumnPicker = std::function<std::vector<std::size_t>(const std::vector<std::string>& names)>;
 
-/// Reads and parses a CSV file.
-Table read_csv(const std::filesystem::path& path);
+/// Parses CSV text: one header line, then numeric rows; '#' lines and blank lines are skipped,
+/// a UTF-8 byte-order mark and CRLF line ends are accepted. Throws FileError
+/// "<source>:<line>: ..." on a short row, a non-number or a non-finite value. With `pick`,
+/// only the chosen columns are kept (Table::names are theirs, in that order); every field of
+/// every row is still checked.
+Table parse_csv(std::string_view text, const std::string& source, const ColumnPicker& pick = {});
+
+/// Reads a CSV file line by line (core/input_file.hpp: a regular file within
+/// kMaxDataInputBytes), so memory holds only the columns kept, never the whole file.
+Table read_csv(const std::filesystem::path& path, const ColumnPicker& pick = {});
 
 /// A column header "name_unit" (e.g. "depth_mm", "force_N") or "name [unit]" split into parts.
 struct HeaderField {
@@ -38,5 +48,13 @@ struct HeaderField {
   std::string unit;  // empty if none
 };
 HeaderField split_header(const std::string& field);
+
+/// The factor to SI of a column's values: from `flag_unit` (a --force-unit flag, a study's
+/// force_unit) if given, else from the unit in the column's header (split_header); nullopt if
+/// neither names a unit of `dim`. A flag that contradicts a unit of `dim` in the header is
+/// refused (InputError naming `flag_name`, both units and the header): the header says what
+/// the numbers are.
+std::optional<double> column_unit(const std::string& header, const std::string& flag_unit,
+                                  Dimension dim, const std::string& flag_name);
 
 }  // namespace granpen

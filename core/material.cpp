@@ -4,7 +4,7 @@
 #include <cctype>
 
 #include "core/builtin_materials.hpp"
-#include "core/atomic_file.hpp"
+#include "core/input_file.hpp"
 #include "core/error.hpp"
 #include "core/params.hpp"
 #include "core/toml_reader.hpp"
@@ -105,7 +105,7 @@ Material load_material(const std::string& name_or_path) {
     throw InputError("material '" + name_or_path + "' is neither a built-in material (" + names +
                      ") nor an existing file");
   }
-  const auto text = read_text_file(name_or_path);
+  const auto text = read_input_text(name_or_path, kMaxTextInputBytes, "material file");
   return parse_material(text, name_or_path);
 }
 

@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <sstream>
 
-#include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 
 namespace granpen {
 
@@ -15,6 +15,7 @@ TomlReader::TomlReader(std::shared_ptr<toml::table> root, const toml::table* tab
       prefix_(std::move(prefix)) {}
 
 TomlReader TomlReader::from_string(std::string_view text, std::string source) {
+  text = strip_bom(text);
   if (text.find('\0') != std::string_view::npos)
     throw FileError(source + ": binary data, not a TOML file");
   try {
@@ -30,8 +31,7 @@ TomlReader TomlReader::from_string(std::string_view text, std::string source) {
 }
 
 TomlReader TomlReader::from_file(const std::filesystem::path& path) {
-  if (!std::filesystem::exists(path)) throw FileError("file '" + path.string() + "' not found");
-  return from_string(read_text_file(path), path.string());
+  return from_string(read_input_text(path, kMaxTextInputBytes, "file"), path.string());
 }
 
 std::string TomlReader::where(std::string_view key) const {
@@ -124,12 +124,24 @@ void TomlReader::require_known_keys(const std::vector<std::string>& allowed) con
     if (ok) continue;
     std::string msg = "unknown key " + where(key);
     if (auto near = nearest(key, allowed)) msg += "; did you mean '" + *near + "'?";
-    else {
-      msg += "; valid keys:";
-      for (const auto& a : allowed) msg += " " + a;
-    }
-    throw InputError(msg);
+    msg += " (allowed " + (prefix_.empty() ? std::string("at the top level") : "in [" + prefix_.substr(0, prefix_.size() - 1) + "]") + ":";
+    for (const auto& a : allowed) msg += " " + a;
+    throw InputError(msg + ")");
   }
+}
+
+TomlReader TomlReader::case_table(std::string_view name,
+                                  const std::vector<std::string>& allowed) const {
+  if (has(name)) {
+    require_known_keys({std::string(name)});
+    const TomlReader t = section(name);
+    t.require_known_keys(allowed);
+    return t;
+  }
+  std::vector<std::string> top = allowed;
+  top.emplace_back(name);  // so that a misspelt [feild] is told "did you mean 'field'?"
+  require_known_keys(top);
+  return *this;
 }
 
 }  // namespace granpen

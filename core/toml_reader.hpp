@@ -38,8 +38,15 @@ class TomlReader {
   /// value<long long>() converts an out-of-range float such as 1e308 with undefined behaviour.)
   [[nodiscard]] std::optional<long long> whole_number(std::string_view key) const;
 
-  /// Throws InputError for any key of this table that is not in `allowed`.
+  /// Throws InputError for any key of this table that is not in `allowed`, naming the key and
+  /// the file and listing the allowed keys.
   void require_known_keys(const std::vector<std::string>& allowed) const;
+
+  /// The table of a one-table case file: `[name]` if the file has it (then nothing else may
+  /// stand at the top level), else the top level; either way only `allowed` keys may appear
+  /// (require_known_keys).
+  [[nodiscard]] TomlReader case_table(std::string_view name,
+                                      const std::vector<std::string>& allowed) const;
 
   [[nodiscard]] const std::string& source() const { return source_; }
   [[nodiscard]] const toml::table& table() const { return *table_; }

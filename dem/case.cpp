@@ -5,8 +5,8 @@
 #include <numbers>
 #include <numeric>
 
-#include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 #include "core/toml_reader.hpp"
 #include "core/units.hpp"
 
@@ -391,7 +391,7 @@ DemCase parse_case(std::string_view text, const std::string& source,
 }
 
 DemCase load_case(const std::filesystem::path& path) {
-  const std::string text = read_text_file(path);  // FileError naming the path
+  const std::string text = read_input_text(path, kMaxTextInputBytes, "case file");
   return parse_case(text, path.string(), path.parent_path());
 }
 
