@@ -29,44 +29,50 @@ struct InvertOptions {
 };
 
 // A column chosen by name, or the first whose name starts with one of `prefixes`.
-std::size_t pick_column(const Table& t, const std::string& name,
+std::size_t pick_column(const std::vector<std::string>& names, const std::string& name,
                         std::initializer_list<const char*> prefixes, const char* what) {
-  if (!name.empty()) return t.index(name);
-  for (const char* p : prefixes)
-    for (std::size_t j = 0; j < t.names.size(); ++j)
-      if (t.names[j].rfind(p, 0) == 0) return j;
   std::string list;
-  for (const auto& n : t.names) list += (list.empty() ? "" : ", ") + n;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  if (!name.empty()) {
+    for (std::size_t j = 0; j < names.size(); ++j)
+      if (names[j] == name) return j;
+    throw InputError("--" + std::string(what) + "-column: column '" + name +
+                     "' not found; the table has: " + list);
+  }
+  for (const char* p : prefixes)
+    for (std::size_t j = 0; j < names.size(); ++j)
+      if (names[j].rfind(p, 0) == 0) return j;
   throw InputError(std::string("no ") + what + " column found among: " + list + "; name it with --" +
                    what + "-column");
 }
 
-// Unit of a column: the flag if given, else from the header ("depth_mm", "F [N]"), else SI.
+// Unit of a column: the flag if given (it may not contradict the header), else from the
+// header ("depth_mm", "F [N]"), else SI.
 double column_factor(const std::string& header, const std::string& flag_unit, Dimension dim,
                      const char* what) {
-  if (!flag_unit.empty()) return unit_factor(flag_unit, dim, std::string("--") + what + "-unit");
+  const std::string flag = std::string("--") + what + "-unit";
+  if (auto f = column_unit(header, flag_unit, dim, flag)) return *f;
   const HeaderField h = split_header(header);
   if (h.unit.empty()) return 1.0;  // no unit in the header: SI
-  for (auto u : accepted_units(dim))
-    if (!u.empty() && h.unit == u) return unit_factor(u, dim, header);
   std::string units;
   for (auto u : accepted_units(dim))
     if (!u.empty()) units += (units.empty() ? "" : ", ") + std::string(u);
   throw InputError("column '" + header + "': unknown " + std::string(dimension_name(dim)) +
-                   " unit '" + h.unit + "' (use " + units + ", or give --" + what + "-unit)");
+                   " unit '" + h.unit + "' (use " + units + ", or give " + flag + ")");
 }
 
 int run(const InvertOptions& o) {
-  const Table t = read_csv(o.curve);
-  const std::size_t jz = pick_column(t, o.depth_column, {"depth", "z_p", "z"}, "depth");
-  const std::size_t jf = pick_column(t, o.force_column, {"F_z", "force", "F_wet", "F"}, "force");
-  const double fz = column_factor(t.names[jz], o.depth_unit, Dimension::kLength, "depth");
-  const double ff = column_factor(t.names[jf], o.force_unit, Dimension::kForce, "force");
-  std::vector<double> depth, force;
-  for (std::size_t i = 0; i < t.rows(); ++i) {
-    depth.push_back(t.columns[jz][i] * fz);
-    force.push_back(t.columns[jf][i] * ff);
-  }
+  // Streamed: only the depth and the force column are kept (a 10^6-row file costs two columns).
+  Table t = read_csv(o.curve, [&o](const std::vector<std::string>& names) {
+    return std::vector<std::size_t>{
+        pick_column(names, o.depth_column, {"depth", "z_p", "z"}, "depth"),
+        pick_column(names, o.force_column, {"F_z", "force", "F_wet", "F"}, "force")};
+  });
+  const double fz = column_factor(t.names[0], o.depth_unit, Dimension::kLength, "depth");
+  const double ff = column_factor(t.names[1], o.force_unit, Dimension::kForce, "force");
+  std::vector<double> depth = std::move(t.columns[0]), force = std::move(t.columns[1]);
+  for (auto& z : depth) z *= fz;
+  for (auto& f : force) f *= ff;
 
   const Material m = o.layer.resolve_material();
   const wgmalt::Cone cone = o.layer.cone();
@@ -80,7 +86,7 @@ int run(const InvertOptions& o) {
 
   char line[256];
   std::cout << "WG-MALT inverse fit of " << o.curve << " (" << r.points << " points, columns '"
-            << t.names[jz] << "', '" << t.names[jf] << "')\n";
+            << t.names[0] << "', '" << t.names[1] << "')\n";
   std::snprintf(line, sizeof line, "  phi = %.4f deg   %.0f%% interval [%.4f, %.4f] deg\n",
                 r.phi / kDegree, 100 * o.confidence, r.phi_lo / kDegree, r.phi_hi / kDegree);
   std::cout << line;
@@ -128,8 +134,8 @@ const Registration reg{"invert", 20, [](CLI::App& parent) -> Runner {
   o->layer.add_to(sub, false);
   sub->add_option("--depth-column", o->depth_column, "name of the depth column (default: first named depth*, z_p*)");
   sub->add_option("--force-column", o->force_column, "name of the force column (default: first named F_z*, force*, F*)");
-  sub->add_option("--depth-unit", o->depth_unit, "unit of the depth column if the header has none (m, mm, ...)");
-  sub->add_option("--force-unit", o->force_unit, "unit of the force column if the header has none (N, mN, kN)");
+  sub->add_option("--depth-unit", o->depth_unit, "unit of the depth column if the header has none (m, mm, ...); refused if it contradicts the header");
+  sub->add_option("--force-unit", o->force_unit, "unit of the force column if the header has none (N, mN, kN); refused if it contradicts the header");
   sub->add_option("--weighting", o->weighting, "relative (constant relative noise, default) or uniform");
   sub->add_option("--confidence", o->confidence, "confidence level of the intervals (default 0.95)");
   sub->add_option("--json", o->json, "write phi_deg, cohesion_Pa, their intervals and the residual as JSON");

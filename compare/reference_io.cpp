@@ -4,9 +4,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "core/atomic_file.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 #include "core/units.hpp"
 
 namespace granpen::compare {
@@ -16,17 +16,6 @@ std::string join(const std::vector<std::string>& names) {
   std::string s;
   for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
   return s;
-}
-
-// Unit factor of a header field, or nullopt if the field carries no recognised unit.
-std::optional<double> header_factor(const std::string& field, Dimension dim) {
-  const HeaderField h = split_header(field);
-  if (h.unit.empty()) return std::nullopt;
-  try {
-    return unit_factor(h.unit, dim, field);
-  } catch (const InputError&) {
-    return std::nullopt;
-  }
 }
 
 // Column index: the named one, else the first candidate present (exact header match first,
@@ -55,8 +44,8 @@ std::size_t pick_column(const std::vector<std::string>& names, const std::string
 
 double column_factor(const std::string& field, const std::string& unit_override, Dimension dim,
                      const std::string& role, const std::string& source) {
-  if (!unit_override.empty()) return unit_factor(unit_override, dim, role + " unit");
-  if (auto f = header_factor(field, dim)) return *f;
+  if (auto f = column_unit(field, unit_override, dim, source + ": " + role + "_unit"))
+    return *f;
   throw InputError(source + ": the " + role + " column '" + field + "' carries no " +
                    std::string(dimension_name(dim)) +
                    " unit in its name (e.g. depth_mm, F_N); give depth_unit / force_unit");
@@ -83,39 +72,43 @@ const std::vector<std::string>& force_column_candidates() {
   return names;
 }
 
-Series parse_force_csv(const std::string& text, const std::string& source,
-                       const ReferenceFormat& format) {
-  const Table t = parse_csv(text, source);
-  const std::size_t jd =
-      pick_column(t.names, format.depth_column, depth_column_candidates(), "depth", source);
-  const std::size_t jf =
-      pick_column(t.names, format.force_column, force_column_candidates(), "force", source);
-  const double kd = column_factor(t.names[jd], format.depth_unit, Dimension::kLength, "depth", source);
-  const double kf = column_factor(t.names[jf], format.force_unit, Dimension::kForce, "force", source);
+namespace {
+
+// The depth and force columns of a CSV, picked by name from its header (only these are kept).
+ColumnPicker force_columns(const ReferenceFormat& format, const std::string& source) {
+  return [&format, source](const std::vector<std::string>& names) {
+    return std::vector<std::size_t>{
+        pick_column(names, format.depth_column, depth_column_candidates(), "depth", source),
+        pick_column(names, format.force_column, force_column_candidates(), "force", source)};
+  };
+}
+
+// A table of the two columns of force_columns() as a series in SI.
+Series force_series(Table t, const ReferenceFormat& format, const std::string& source) {
+  const double kd = column_factor(t.names[0], format.depth_unit, Dimension::kLength, "depth", source);
+  const double kf = column_factor(t.names[1], format.force_unit, Dimension::kForce, "force", source);
   Series s;
   s.label = std::filesystem::path(source).filename().string();
-  for (std::size_t i = 0; i < t.rows(); ++i) {
-    s.depth.push_back(t.columns[jd][i] * kd);
-    s.force.push_back(t.columns[jf][i] * kf);
-  }
+  s.depth = std::move(t.columns[0]);
+  s.force = std::move(t.columns[1]);
+  for (auto& z : s.depth) z *= kd;
+  for (auto& f : s.force) f *= kf;
   return finish(std::move(s), format, source);
 }
 
-Series read_force_csv(const std::filesystem::path& path, const ReferenceFormat& format) {
-  return parse_force_csv(read_text_file(path), path.string(), format);
-}
-
-Series parse_liggghts_ave_time(const std::string& text, const std::string& source,
-                               const ReferenceFormat& format) {
-  std::istringstream in(text);
+// fix ave/time output, one line at a time from next(line) (false at the end); line_number()
+// is the number of the line last returned.
+template <class Lines>
+Series ave_time_series(Lines& lines, const std::string& source, const ReferenceFormat& format) {
   std::string line;
   std::vector<std::string> names;
   std::size_t jd = 0, jf = 0;
   double kd = 1.0, kf = 1.0;
   Series s;
   s.label = std::filesystem::path(source).filename().string();
-  for (std::size_t number = 1; std::getline(in, line); ++number) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  std::vector<double> values;
+  while (lines.next(line)) {
+    const std::size_t number = lines.line_number();
     const auto first = line.find_first_not_of(" \t");
     if (first == std::string::npos) continue;
     if (line[first] == '#') {
@@ -136,7 +129,7 @@ Series parse_liggghts_ave_time(const std::string& text, const std::string& sourc
       throw FileError(source + ":" + std::to_string(number) +
                       ": data before the '# TimeStep ...' column header of fix ave/time output");
     std::istringstream row(line);
-    std::vector<double> values;
+    values.clear();
     for (std::string tok; row >> tok;) {
       std::size_t used = 0;
       double v = 0.0;
@@ -163,21 +156,39 @@ Series parse_liggghts_ave_time(const std::string& text, const std::string& sourc
   return finish(std::move(s), format, source);
 }
 
+}  // namespace
+
+Series parse_force_csv(const std::string& text, const std::string& source,
+                       const ReferenceFormat& format) {
+  return force_series(parse_csv(text, source, force_columns(format, source)), format, source);
+}
+
+Series read_force_csv(const std::filesystem::path& path, const ReferenceFormat& format) {
+  const std::string source = path.string();
+  return force_series(read_csv(path, force_columns(format, source)), format, source);
+}
+
+Series parse_liggghts_ave_time(const std::string& text, const std::string& source,
+                               const ReferenceFormat& format) {
+  TextLines lines(text);
+  return ave_time_series(lines, source, format);
+}
+
 Series read_liggghts_ave_time(const std::filesystem::path& path, const ReferenceFormat& format) {
-  return parse_liggghts_ave_time(read_text_file(path), path.string(), format);
+  LineReader lines(path, kMaxDataInputBytes, "reference file");
+  return ave_time_series(lines, path.string(), format);
 }
 
 Series read_reference(const std::filesystem::path& path, const ReferenceFormat& format) {
-  const std::string text = read_text_file(path);
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) {
+  // The leading comment lines tell fix ave/time output ("# TimeStep ...") from a CSV.
+  LineReader in(path, kMaxDataInputBytes, "reference file");
+  for (std::string line; in.next(line);) {
     const auto first = line.find_first_not_of(" \t");
     if (first == std::string::npos) continue;
     if (line[first] != '#') break;
-    if (line.find("TimeStep") != std::string::npos)
-      return parse_liggghts_ave_time(text, path.string(), format);
+    if (line.find("TimeStep") != std::string::npos) return read_liggghts_ave_time(path, format);
   }
-  return parse_force_csv(text, path.string(), format);
+  return read_force_csv(path, format);
 }
 
 }  // namespace granpen::compare
