@@ -58,7 +58,7 @@ std::string_view strip_bom(std::string_view text) {
   return text;
 }
 
-std::string read_input_text(const fs::path& path, std::uintmax_t limit, std::string_view what) {
+std::string read_input_bytes(const fs::path& path, std::uintmax_t limit, std::string_view what) {
   check_input_file(path, limit, what);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError("cannot open " + std::string(what) + " '" + path.string() + "'");
@@ -69,6 +69,11 @@ std::string read_input_text(const fs::path& path, std::uintmax_t limit, std::str
     if (text.size() > limit) too_large(path.string(), what, limit);
   }
   if (in.bad()) throw FileError("cannot read " + std::string(what) + " '" + path.string() + "'");
+  return text;
+}
+
+std::string read_input_text(const fs::path& path, std::uintmax_t limit, std::string_view what) {
+  std::string text = read_input_bytes(path, limit, what);
   if (strip_bom(text).size() != text.size()) text.erase(0, kBom.size());
   return text;
 }

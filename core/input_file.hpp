@@ -26,8 +26,12 @@ void check_input_file(const std::filesystem::path& path, std::uintmax_t limit,
 /// `text` without a leading UTF-8 byte-order mark.
 std::string_view strip_bom(std::string_view text);
 
-/// The whole file as text (checked by check_input_file, BOM dropped). The limit is enforced on
-/// the bytes read too, for files whose size the file system does not know (/proc).
+/// The whole file as bytes (checked by check_input_file), for binary inputs. The limit is
+/// enforced on the bytes read too.
+std::string read_input_bytes(const std::filesystem::path& path, std::uintmax_t limit,
+                             std::string_view what);
+
+/// The whole file as text (read_input_bytes, BOM dropped).
 std::string read_input_text(const std::filesystem::path& path,
                             std::uintmax_t limit = kMaxTextInputBytes,
                             std::string_view what = "input file");

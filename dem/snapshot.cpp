@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 #include "core/hash.hpp"
 #include "core/schema.hpp"
 #include "dem/case.hpp"
@@ -236,11 +237,7 @@ void write_snapshot(const std::filesystem::path& path, const Snapshot& s) {
 }
 
 Snapshot read_snapshot(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FileError(path.string() + ": cannot open the snapshot");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw FileError(path.string() + ": read error");
-  return decode_snapshot(bytes, path.string());
+  return decode_snapshot(read_input_bytes(path, kMaxDataInputBytes, "snapshot"), path.string());
 }
 
 std::string snapshot_file_name(double depth) {
