@@ -38,6 +38,7 @@ struct DemOptions {
   int threads = 0;
   std::optional<double> depth;
   bool quiet = false;
+  bool allow_floor_contact = false;
 };
 
 dem::RunControl control(const DemOptions& o) {
@@ -103,6 +104,7 @@ int run_penetrate(const DemOptions& o) {
   const auto ctl = control(o);
   dem::PenetrateOptions opt;
   opt.stop_depth = o.depth;
+  opt.allow_floor_contact = o.allow_floor_contact;
   if (!o.resume.empty()) opt.resume_dir = o.resume;
   if (!o.snapshot_depths.empty())
     opt.snapshot_depths = dem::parse_snapshot_depths(o.snapshot_depths, o.depth.value_or(c.cone.final_depth()));
@@ -166,6 +168,8 @@ const Registration reg{"dem", 40, [](CLI::App& parent) -> Runner {
   pe->add_option("--layer", o->layer, "layer dump (granpen dem pack or LIGGGHTS: id type radius x y z)");
   pe->add_option("--resume", o->resume, "continue the run checkpointed in this folder");
   add_quantity(pe, "--depth", o->depth, kDepth);
+  pe->add_flag("--allow-floor-contact", o->allow_floor_contact,
+               "let the stop depth bring the tip within a grain diameter of the floor (refused otherwise)");
   pe->add_option("--snapshot-depths", o->snapshot_depths,
                  "tip depths (e.g. 5mm,10mm) at which DIR/snapshot_<depth>mm.bin is written (granpen fields)");
   common(pe);

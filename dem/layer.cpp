@@ -4,30 +4,47 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 
 namespace granpen::dem {
 
 Layer read_dump(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw FileError("cannot open dump " + path.string());
+  LineReader in(path, kMaxDataInputBytes, "dump");
   Layer layer;
   std::string line;
   std::size_t lineno = 0;
   auto fail = [&](const std::string& why) {
     throw FileError(path.string() + ":" + std::to_string(lineno) + ": " + why);
   };
+  auto next = [&] {
+    const bool ok = in.next(line);
+    lineno = in.line_number();
+    return ok;
+  };
+  // The count of the last "ITEM: NUMBER OF ATOMS" (and its line), checked against the rows of
+  // the ATOMS section that follows it: a truncated or padded dump is refused.
+  std::optional<long long> declared;
+  std::size_t declared_line = 0;
+  auto check_count = [&] {
+    if (declared && static_cast<std::size_t>(*declared) != layer.id.size())
+      throw FileError(path.string() + ":" + std::to_string(declared_line) +
+                      ": ITEM: NUMBER OF ATOMS declares " + std::to_string(*declared) +
+                      " atoms, the ITEM: ATOMS section that follows has " +
+                      std::to_string(layer.id.size()) + " rows");
+  };
   bool have_box = false, have_atoms = false;
-  while (std::getline(in, line)) {
-    ++lineno;
+  bool pending = false;  // `line` holds an ITEM line read at the end of an ATOMS section
+  while (pending || next()) {
+    pending = false;
     if (line.rfind("ITEM: BOX BOUNDS", 0) == 0) {
       double lo[3], hi[3];
       for (int d = 0; d < 3; ++d) {
-        if (!std::getline(in, line)) fail("box bounds end early");
-        ++lineno;
+        if (!next()) fail("box bounds end early");
         std::istringstream ss(line);
         if (!(ss >> lo[d] >> hi[d])) fail("expected two numbers for the box bounds");
       }
@@ -37,8 +54,13 @@ Layer read_dump(const std::filesystem::path& path) {
       layer.width_y = hi[1] - lo[1];
       have_box = true;
     } else if (line.rfind("ITEM: NUMBER OF ATOMS", 0) == 0) {
-      std::getline(in, line);
-      ++lineno;
+      if (!next()) fail("the number of atoms is missing");
+      std::istringstream ss(line);
+      long long n = -1;
+      std::string rest;
+      if (!(ss >> n) || n < 0 || (ss >> rest)) fail("expected a whole number of atoms, found '" + line + "'");
+      declared = n;
+      declared_line = lineno;
     } else if (line.rfind("ITEM: ATOMS", 0) == 0) {
       std::istringstream hs(line.substr(11));
       std::vector<std::string> cols;
@@ -51,10 +73,12 @@ Layer read_dump(const std::filesystem::path& path) {
       const std::size_t ci = col("id"), cr = col("radius"), cx = col("x"), cy = col("y"), cz = col("z");
       layer.id.clear(); layer.radius.clear(); layer.x.clear(); layer.y.clear(); layer.z.clear();
       std::vector<double> v(cols.size());
-      while (in.peek() != EOF && in.peek() != 'I') {
-        std::getline(in, line);
-        ++lineno;
-        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      while (next()) {
+        if (line.rfind("ITEM:", 0) == 0) {
+          pending = true;
+          break;
+        }
+        if (line.find_first_not_of(" \t") == std::string::npos) continue;
         std::istringstream ss(line);
         for (auto& x : v)
           if (!(ss >> x)) fail("expected " + std::to_string(cols.size()) + " numbers");
@@ -69,6 +93,8 @@ Layer read_dump(const std::filesystem::path& path) {
         layer.y.push_back(v[cy]);
         layer.z.push_back(v[cz]);
       }
+      check_count();
+      declared.reset();
       have_atoms = true;
     }
   }
@@ -159,6 +185,23 @@ LayerStats layer_stats(const Particles& p, double width_x, double width_y) {
     if (vol[k] / slab_volume >= 0.5 * s.packing_fraction)
       s.free_surface = (static_cast<double>(k) + 0.5) * kSlab + 0.5 * kSlab;
   return s;
+}
+
+double max_tip_depth(const Particles& p, double thickness) {
+  double largest = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) largest = std::max(largest, 2.0 * p.radius[i]);
+  return thickness - largest;
+}
+
+void require_tip_above_floor(double stop_depth, const Particles& p, double thickness) {
+  const double allowed = max_tip_depth(p, thickness);
+  if (stop_depth <= allowed) return;
+  throw InputError("stop depth " + format_number(stop_depth * 1e3) +
+                   " mm: the cone tip would reach the floor; the layer is " +
+                   format_number(thickness * 1e3) + " mm thick (free surface) and the largest "
+                   "depth allowed is " + format_number(std::max(allowed, 0.0) * 1e3) +
+                   " mm (one largest grain diameter, " + format_number((thickness - allowed) * 1e3) +
+                   " mm, above the floor); give --allow-floor-contact to run it anyway");
 }
 
 }  // namespace granpen::dem

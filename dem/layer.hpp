@@ -38,4 +38,12 @@ struct LayerStats {
 /// Slab solid fractions (dz = 0.2 mm) as in the shared LIGGGHTS benchmark's analyze.py.
 LayerStats layer_stats(const Particles& p, double width_x, double width_y);
 
+/// The deepest the cone tip may go into a layer whose free surface is at `thickness` above the
+/// floor: one largest grain diameter of `p` must stay between the tip and the floor.
+double max_tip_depth(const Particles& p, double thickness);
+/// Throws InputError naming the stop depth, the layer thickness and the largest depth allowed
+/// if `stop_depth` exceeds max_tip_depth() (the cone would press the grains onto the floor or
+/// pass through it).
+void require_tip_above_floor(double stop_depth, const Particles& p, double thickness);
+
 }  // namespace granpen::dem

@@ -800,6 +800,7 @@ PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl
     st.total_steps = st.relax_steps + static_cast<std::int64_t>(std::ceil((c.cone.gap + stop) / travel_per_step - 1e-9));
     st.row_steps = std::max<std::int64_t>(1, std::llround(c.run.force_interval / travel_per_step));
   }
+  if (!opt.allow_floor_contact) require_tip_above_floor(stop, sys.particles(), st.free_surface);
   const auto ck_steps = steps_between(c.run.checkpoint_interval, dt);
   const auto vtk_steps = steps_between(c.run.vtk_interval, dt);
   const std::filesystem::path ck = ctl.out_dir / "checkpoint.bin";

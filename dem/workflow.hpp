@@ -121,6 +121,8 @@ struct PenetrateOptions {
   // Tip depths at which out_dir/snapshot_<depth>mm.bin is written (dem/snapshot.hpp), with
   // the contacts of that step's force evaluation; each must be in (0, stop depth].
   std::vector<double> snapshot_depths;
+  // The stop depth may bring the tip within a grain diameter of the floor (require_tip_above_floor).
+  bool allow_floor_contact = false;
 };
 
 /// `granpen dem penetrate`: the cone at constant speed into `layer` until fully buried (or
