@@ -84,12 +84,12 @@ struct FemOptions {
 void merge_case(FemOptions& o) {
   if (o.case_file.empty()) return;
   const TomlReader file = TomlReader::from_file(o.case_file);
-  const TomlReader t = file.has("fem") ? file.section("fem") : file;
-  t.require_known_keys({"description", "symmetry", "base", "youngs_modulus", "poisson_ratio",
-                        "cohesion", "phi", "psi", "surcharge", "unit_weight", "k0", "radius",
-                        "extent_r", "extent_z", "h_edge", "h_far", "growth", "displacement",
-                        "increments", "quadrature", "plateau_tolerance", "out_csv", "out_vtu",
-                        "json", "petsc_options", "half_angle", "wall_friction"});
+  const TomlReader t = file.case_table(
+      "fem",
+      {"description", "symmetry", "base", "youngs_modulus", "poisson_ratio", "cohesion", "phi",
+       "psi", "surcharge", "unit_weight", "k0", "radius", "extent_r", "extent_z", "h_edge", "h_far",
+       "growth", "displacement", "increments", "quadrature", "plateau_tolerance", "out_csv",
+       "out_vtu", "json", "petsc_options", "half_angle", "wall_friction"});
   if (o.symmetry.empty()) o.symmetry = t.string("symmetry", std::string("axisymmetric"));
   if (o.base.empty()) o.base = t.string("base", std::string("smooth"));
   auto take = [&](std::optional<double>& v, const ParamSpec& spec) {

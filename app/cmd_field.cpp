@@ -85,10 +85,11 @@ slipline::Base parse_base(const std::string& s) {
 void merge_case(FieldOptions& o) {
   if (o.case_file.empty()) return;
   const TomlReader file = TomlReader::from_file(o.case_file);
-  const TomlReader t = file.has("field") ? file.section("field") : file;
-  t.require_known_keys({"geometry", "base", "phi", "cohesion", "surcharge", "unit_weight",
-                        "radius", "half_angle", "wall_friction", "grading", "n", "convergence",
-                        "out_vtu", "out_grid", "out_csv", "json", "description"});
+  const TomlReader t = file.case_table(
+      "field",
+      {"geometry", "base", "phi", "cohesion", "surcharge", "unit_weight", "radius", "half_angle",
+       "wall_friction", "grading", "n", "convergence", "out_vtu", "out_grid", "out_csv", "json",
+       "description"});
   if (o.geometry.empty()) o.geometry = t.string("geometry", std::string("circle"));
   if (o.base.empty()) o.base = t.string("base", std::string("smooth"));
   auto take = [&](std::optional<double>& v, const ParamSpec& spec) {
