@@ -15,6 +15,7 @@
 #include "core/citations.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/memory.hpp"
 #include "core/toml_reader.hpp"
 #include "core/units.hpp"
 #include "core/version.hpp"
@@ -149,11 +150,39 @@ slipline::Problem build_problem(const FieldOptions& o) {
   return p;
 }
 
+// Peak memory of a run at refinement n: a * n^2 bytes beyond the executable's own. Measured
+// (peak RSS of `granpen field`, n = 400 and 800): 386 B per n^2 for one net, 530 with unit weight
+// (a weightless net is kept beside it), 2140 more with --out-vtu / --out-grid (the
+// triangulation and the text); --convergence builds a net at 4n. Rounded up.
+double bytes_per_n_squared(const slipline::Problem& p, const FieldOptions& o) {
+  constexpr double kNet = 400.0, kWeightlessNet = 200.0, kExports = 2200.0;
+  double a = kNet + (p.unit_weight > 0.0 ? kWeightlessNet : 0.0);
+  if (!o.out_vtu.empty() || !o.out_grid.empty()) a += kExports;
+  if (o.convergence) a += 16.0 * kNet;
+  return a;
+}
+
+// Refuses, before the net is built, an n whose net would not fit in the memory left (a solve
+// would end in std::bad_alloc or the OOM killer after minutes), naming the largest n that fits.
+void require_memory_for(const slipline::Problem& p, const FieldOptions& o) {
+  const double a = bytes_per_n_squared(p, o);
+  const double n = static_cast<double>(p.n);
+  const AvailableMemory avail = available_memory();
+  const double have = static_cast<double>(avail.bytes);
+  if (a * n * n <= have) return;
+  const auto fits = static_cast<long long>(std::floor(std::sqrt(have / a)));
+  throw InputError("refinement n = " + std::to_string(p.n) + " needs about " +
+                   format_bytes(a * n * n) + " of memory, more than the " + format_bytes(have) +
+                   " available (" + avail.source + "); the largest n that fits is " +
+                   std::to_string(fits));
+}
+
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 int run(FieldOptions o) {
   merge_case(o);
   slipline::Problem problem = build_problem(o);
+  require_memory_for(problem, o);
   slipline::validate(problem.surcharge + problem.cohesion > 0.0 ? problem : [&] {
     slipline::Problem checked = problem;  // the self-weight problem is checked at lambda > 0
     checked.surcharge = 1.0;
