@@ -70,7 +70,14 @@ int main(int argc, char** argv) {
     }
     return kExitInputError;
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // CLI11's usage errors in granpen's form: one line, the prefix, exit 2.
+    name_active();
+    std::string msg = e.what();
+    for (char& ch : msg)
+      if (ch == '\n') ch = ' ';
+    std::cerr << active << ": error: " << msg << " (" << active << " --help lists the options)\n";
+    return kExitInputError;
   } catch (const granpen::InputError& e) {
     name_active();
     std::cerr << active << ": error: " << e.what() << "\n";
