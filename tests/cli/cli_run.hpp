@@ -15,11 +15,8 @@ struct CliResult {
   std::string output;  // stdout and stderr together
 };
 
-/// Runs `granpen <args>` through the shell (args are passed as written), in `dir` if given.
-inline CliResult run_granpen(const std::string& args, const std::filesystem::path& dir = {}) {
-  std::string cmd;
-  if (!dir.empty()) cmd = "cd '" + dir.string() + "' && ";
-  cmd += std::string("'") + GRANPEN_EXE + "' " + args + " 2>&1";
+/// Runs a shell command line and captures its exit code and output.
+inline CliResult run_shell(const std::string& cmd) {
   CliResult r;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return r;
@@ -29,6 +26,16 @@ inline CliResult run_granpen(const std::string& args, const std::filesystem::pat
   const int status = pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+/// Runs `granpen <args>` through the shell (args are passed as written), in `dir` if given,
+/// after the shell commands `setup` (e.g. "ulimit -v 1000000") if given.
+inline CliResult run_granpen(const std::string& args, const std::filesystem::path& dir = {},
+                             const std::string& setup = {}) {
+  std::string cmd;
+  if (!dir.empty()) cmd = "cd '" + dir.string() + "' && ";
+  if (!setup.empty()) cmd += setup + " && ";
+  return run_shell(cmd + "'" + GRANPEN_EXE + "' " + args + " 2>&1");
 }
 
 /// A fresh, empty scratch folder for one test (unique per process: ctest runs tests in parallel).
