@@ -40,6 +40,7 @@ struct DemOptions {
   std::optional<double> depth;
   std::vector<std::string> allow_change;
   bool quiet = false;
+  bool allow_floor_contact = false;
 };
 
 dem::RunControl control(const DemOptions& o) {
@@ -103,6 +104,7 @@ int run_penetrate(const DemOptions& o) {
   const auto ctl = control(o);
   dem::PenetrateOptions opt;
   opt.stop_depth = o.depth;
+  opt.allow_floor_contact = o.allow_floor_contact;
   if (!o.resume.empty()) opt.resume_dir = o.resume;
   opt.allow_change = o.allow_change;
   if (!o.snapshot_depths.empty())
@@ -170,6 +172,8 @@ const Registration reg{"dem", 40, [](CLI::App& parent) -> Runner {
   pe->add_option("--allow-change", o->allow_change,
                  "with --resume: inputs that may differ from the checkpoint's (only stop_depth: a depth "
                  "not yet reached; summary.json records the change)");
+  pe->add_flag("--allow-floor-contact", o->allow_floor_contact,
+               "let the stop depth bring the tip within a grain diameter of the floor (refused otherwise)");
   pe->add_option("--snapshot-depths", o->snapshot_depths,
                  "tip depths (e.g. 5mm,10mm) at which DIR/snapshot_<depth>mm.bin is written (granpen fields)");
   common(pe);

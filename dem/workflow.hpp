@@ -132,6 +132,8 @@ struct PenetrateOptions {
   // not passed (a longer or shorter stroke; the steps done stay as they are). summary.json
   // lists every accepted change under "changed_on_resume".
   std::vector<std::string> allow_change;
+  // The stop depth may bring the tip within a grain diameter of the floor (require_tip_above_floor).
+  bool allow_floor_contact = false;
 };
 
 /// `granpen dem penetrate`: the cone at constant speed into `layer` until fully buried (or
