@@ -40,6 +40,7 @@ foreach(folder core mesh solver dem compare app)
     add_subdirectory(${folder})
   endif()
 endforeach()
+include(GranpenInstall)  # libraries, headers and granpenConfig.cmake for find_package(granpen)
 
 if(GRANPEN_BUILD_TESTS)
   enable_testing()

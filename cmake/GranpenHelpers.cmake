@@ -31,9 +31,21 @@ function(granpen_target_defaults target)
   endif()
 endfunction()
 
+# Install layout: libraries in lib/, headers in include/granpen/<folder>/, the CMake package
+# (granpenConfig.cmake, targets granpen::<folder>) in lib/cmake/granpen/.
+include(GNUInstallDirs)
+set(GRANPEN_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/granpen)
+set(GRANPEN_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/granpen)
+# Headers are included with their folder ("solver/wg_malt.hpp"): the source tree and the
+# generated headers in the build, include/granpen in the install.
+set(_granpen_include_dirs $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+    $<INSTALL_INTERFACE:${GRANPEN_INSTALL_INCLUDEDIR}>)
+
 # granpen_add_library(NAME [DEPENDS granpen::x ...] [PUBLIC_LIBS ...])
-# One static library per source folder, from every *.cpp in it, aliased granpen::NAME.
-# Headers live next to the sources and are included as "NAME/header.hpp".
+# One static library per source folder, from every *.cpp in it, aliased granpen::NAME and
+# installed as granpen::NAME. Headers live next to the sources and are included as
+# "NAME/header.hpp".
 function(granpen_add_library name)
   cmake_parse_arguments(ARG "" "" "DEPENDS;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
@@ -41,18 +53,33 @@ function(granpen_add_library name)
     # A folder still without sources is a header-only (or empty) library.
     add_library(granpen_${name} INTERFACE)
     add_library(granpen::${name} ALIAS granpen_${name})
-    target_include_directories(granpen_${name} INTERFACE ${PROJECT_SOURCE_DIR}
-                               ${PROJECT_BINARY_DIR}/generated)
+    target_include_directories(granpen_${name} INTERFACE ${_granpen_include_dirs})
     target_link_libraries(granpen_${name} INTERFACE ${ARG_DEPENDS} ${ARG_PUBLIC_LIBS})
+    granpen_install_library(${name})
     return()
   endif()
   add_library(granpen_${name} STATIC ${sources})
   add_library(granpen::${name} ALIAS granpen_${name})
-  target_include_directories(granpen_${name} PUBLIC ${PROJECT_SOURCE_DIR}
-                             ${PROJECT_BINARY_DIR}/generated)
+  target_include_directories(granpen_${name} PUBLIC ${_granpen_include_dirs})
   target_link_libraries(granpen_${name} PUBLIC ${ARG_DEPENDS} ${ARG_PUBLIC_LIBS}
                         PRIVATE ${ARG_PRIVATE_LIBS})
+  # Position-independent, so the static libraries also link into shared objects (the Python
+  # module in python/, or a consumer's own plug-in).
+  set_target_properties(granpen_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   granpen_target_defaults(granpen_${name})
+  granpen_install_library(${name})
+endfunction()
+
+# granpen_install_library(NAME): installs granpen_NAME into the export set granpenTargets
+# (exported as granpen::NAME, cmake/GranpenInstall.cmake writes the package files) and the
+# folder's headers under include/granpen/NAME/, so "NAME/header.hpp" works from the install.
+function(granpen_install_library name)
+  set_target_properties(granpen_${name} PROPERTIES EXPORT_NAME ${name})
+  install(TARGETS granpen_${name} EXPORT granpenTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  file(GLOB headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp)
+  install(FILES ${headers} DESTINATION ${GRANPEN_INSTALL_INCLUDEDIR}/${name})
 endfunction()
 
 # granpen_available_libraries(OUT): the granpen:: library targets defined so far, in dependency
