@@ -1,7 +1,8 @@
 # granpen: resistive force on a cone pushed into a dry or wet granular layer.
 # One library target per source folder (granpen::core, granpen::solver, ...), the `granpen`
 # executable in app/, GoogleTest suites under tests/ (mirroring the source folders), benchmarks
-# under bench/. Dependencies are Debian packages (see scripts/packages.txt).
+# under bench/, the Python module in python/. Dependencies are Debian packages (see
+# scripts/packages.txt).
 cmake_minimum_required(VERSION 3.25)
 project(granpen VERSION 0.1.0 LANGUAGES C CXX
         DESCRIPTION "Cone penetration into dry and wet granular layers: closed form, slip lines, DEM")
@@ -47,6 +48,12 @@ if(GRANPEN_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+
+# The Python module `granpen` (python/): built when pybind11 and Debian's Python are found.
+option(GRANPEN_BUILD_PYTHON "Build the Python module granpen (pybind11, python/)" ON)
+if(GRANPEN_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(GRANPEN_BUILD_BENCH)
