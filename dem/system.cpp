@@ -353,7 +353,7 @@ void System::rebuild() {
 }
 
 void System::fill_pair_constants() {
-  // Pair constants, the reverse list and the pair outputs of the current list. Fresh
+  // Pair constants and (index_pairs) the thread ownership of the current list. Fresh
   // vectors, not resize(): growing by resize() doubles the capacity (memory per grain).
   std::vector<PairConstants> out(nbr_j_.size());
   const std::size_t n = p_.size();
@@ -371,19 +371,55 @@ void System::fill_pair_constants() {
     }
   }
   pair_c_.swap(out);
-  // The reverse list (for each j, the slots k with nbr_j_[k] == j in ascending k) and the
-  // pair pass's output arrays, every entry of which each pass writes.
-  std::vector<std::uint32_t> rs(n + 1, 0), rk(nbr_j_.size());
-  for (const std::uint32_t j : nbr_j_) ++rs[j + 1];
+  index_pairs();
+}
+
+std::size_t System::row_begin(std::size_t part) const {
+  // Rows split so that every thread gets the same number of listed pairs (the rows are
+  // contiguous and in order: thread order is row order).
+  const std::size_t n = p_.size(), nt = static_cast<std::size_t>(cfg_.threads);
+  if (part == 0) return 0;
+  if (part >= nt) return n;
+  const std::size_t target = static_cast<std::size_t>(nbr_start_[n]) * part / nt;
+  return static_cast<std::size_t>(std::lower_bound(nbr_start_.begin(), nbr_start_.begin() + static_cast<std::ptrdiff_t>(n),
+                                                   target) - nbr_start_.begin());
+}
+
+void System::index_pairs() {
+  // Which thread's pair pass owns each row, which particles receive contributions from the
+  // rows of more than one thread ("mixed"), the slots of the pairs whose second particle is
+  // mixed and, for each mixed particle, its slots in ascending list order (row order).
+  const std::size_t n = p_.size(), nt = static_cast<std::size_t>(cfg_.threads);
+  std::vector<std::uint32_t> owner(n, 0);
+  for (std::size_t t = 1; t < nt; ++t)
+    for (std::size_t i = row_begin(t); i < row_begin(t + 1); ++i) owner[i] = static_cast<std::uint32_t>(t);
+  std::vector<std::uint8_t> mixed(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k)
+      if (owner[nbr_j_[k]] != owner[i]) mixed[nbr_j_[k]] = 1;
+  std::vector<std::uint32_t> slot(nbr_j_.size(), 0), rs(n + 1, 0);
+  std::uint32_t nslots = 0;
+  for (std::size_t k = 0; k < nbr_j_.size(); ++k)
+    if (mixed[nbr_j_[k]]) {
+      slot[k] = nslots++;
+      ++rs[nbr_j_[k] + 1];
+    }
   std::partial_sum(rs.begin(), rs.end(), rs.begin());
+  std::vector<std::uint32_t> rev(nslots);
   {
     std::vector<std::uint32_t> fill(rs.begin(), rs.end() - 1);
-    for (std::size_t k = 0; k < nbr_j_.size(); ++k) rk[fill[nbr_j_[k]]++] = static_cast<std::uint32_t>(k);
+    for (std::size_t k = 0; k < nbr_j_.size(); ++k)
+      if (mixed[nbr_j_[k]]) rev[fill[nbr_j_[k]]++] = slot[k];
   }
+  const bool any = nslots > 0 || std::find(mixed.begin(), mixed.end(), 1) != mixed.end();
+  if (!any) slot.clear();  // (one thread: nothing is mixed)
+  row_owner_.swap(owner);
+  mixed_.swap(mixed);
+  slot_of_.swap(slot);
   rev_start_.swap(rs);
-  rev_k_.swap(rk);
-  std::vector<double>(nbr_j_.size() * kForceComponents).swap(pair_out_);
-  std::vector<double>(n * kForceComponents).swap(row_out_);
+  rev_slot_.swap(rev);
+  std::vector<double>(static_cast<std::size_t>(nslots) * kForceComponents).swap(pair_out_);
+  std::vector<double>(any ? n * kForceComponents : 0).swap(row_out_);
 }
 
 template <RollingModel R, bool Twist, bool Bond, bool Record>
@@ -401,8 +437,6 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
   // Each contact sees the same arithmetic in the same order as a one-pass loop would: the
   // results do not depend on the batch size (built without FMA contraction they are the
   // one-pass kernel's to the bit; docs/performance.md).
-  const std::size_t n = p_.size();
-  const auto nt = static_cast<std::size_t>(cfg_.threads);
   const double lx = cfg_.width_x, ly = cfg_.width_y, dt = cfg_.timestep;
   // The history layout of ContactModel::from_spec as compile-time constants (checked against the
   // model in force_pass): fixed-length stores and offsets instead of a memset call per pair.
@@ -426,18 +460,14 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
     rec = &rec_pair_[t];
     rec->clear();
   }
-  // Rows split so that every thread gets the same number of listed pairs (the rows are
-  // contiguous and in order: thread order is row order).
-  const std::size_t pairs = start[n];
-  auto row_split = [&](std::size_t part) -> std::size_t {
-    if (part == 0) return 0;
-    if (part >= nt) return n;
-    const std::size_t target = pairs * part / nt;
-    return static_cast<std::size_t>(std::lower_bound(start, start + n, target) - start);
-  };
-  const std::size_t i_begin = row_split(t), i_end = row_split(t + 1);
+  const std::size_t i_begin = row_begin(t), i_end = row_begin(t + 1);
   PairBatch& b = batch_[t];
-  // Outputs (see pair_out_): only this thread's rows and their list slots are written.
+  // Outputs (see thread_buf_): a contribution to a particle that only this thread's rows
+  // reach is added to its buffer (zeroed by the previous wall pass); one to a mixed particle
+  // goes to its pair's slot, a mixed row's own sum to row_out_.
+  double* __restrict f = thread_buf_[t].data();
+  const std::uint8_t* __restrict mixed = mixed_.data();
+  const std::uint32_t* __restrict slot_of = slot_of_.data();
   double* __restrict po = pair_out_.data();
   double* __restrict ro = row_out_.data();
   std::size_t i = i_begin;
@@ -479,8 +509,10 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
       const std::size_t k = b.zero_k[z];
       double* h = hist + k * stride;
       for (int s = 0; s < Layout::kWallStride; ++s) h[s] = 0.0;
-      double* o = po + k * kForceComponents;
-      for (int s = 0; s < kForceComponents; ++s) o[s] = 0.0;
+      if (mixed[nj[k]] != 0) {
+        double* o = po + static_cast<std::size_t>(slot_of[k]) * kForceComponents;
+        for (int s = 0; s < kForceComponents; ++s) o[s] = 0.0;
+      }
     }
     // ---- pass 2: everything that does not depend on the history (vectorised) ---------------
     // normal, overlap, Hertz coefficients, relative velocities at the contact point, the
@@ -586,9 +618,14 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
     std::size_t row = row0;
     Vec3 fi, ti;
     auto flush = [&](std::size_t r) {
-      double* fo = ro + kForceComponents * r;
-      fo[0] = fi.x; fo[1] = fi.y; fo[2] = fi.z;
-      fo[3] = ti.x; fo[4] = ti.y; fo[5] = ti.z;
+      double* fo = (mixed[r] != 0 ? ro : f) + kForceComponents * r;
+      if (mixed[r] != 0) {
+        fo[0] = fi.x; fo[1] = fi.y; fo[2] = fi.z;
+        fo[3] = ti.x; fo[4] = ti.y; fo[5] = ti.z;
+      } else {
+        fo[0] += fi.x; fo[1] += fi.y; fo[2] += fi.z;
+        fo[3] += ti.x; fo[4] += ti.y; fo[5] += ti.z;
+      }
       fi = Vec3{}; ti = Vec3{};
     };
     for (std::size_t c = 0; c < cnt; ++c) {
@@ -610,8 +647,13 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
               rec->push_back({static_cast<std::uint32_t>(ii), j, fc,
                               Vec3{px[ii], py[ii], pz[ii]} - nrm * (0.5 * (r + rad[ii] - rad[j]))});
             fi += fc;
-            double* o = po + k * kForceComponents;  // its torque entries stay zero
-            o[0] = fc.x; o[1] = fc.y; o[2] = fc.z;
+            if (mixed[j] != 0) {  // its torque entries stay zero
+              double* o = po + static_cast<std::size_t>(slot_of[k]) * kForceComponents;
+              o[0] = fc.x; o[1] = fc.y; o[2] = fc.z;
+            } else {
+              double* fj = f + kForceComponents * j;
+              fj[0] -= fc.x; fj[1] -= fc.y; fj[2] -= fc.z;
+            }
           }
           continue;
         }
@@ -662,9 +704,15 @@ void System::pair_rows(std::size_t t, std::size_t& bad) {
         rec->push_back({static_cast<std::uint32_t>(ii), j, force, Vec3{px[ii], py[ii], pz[ii]} - nrm * cri});
       fi += force;
       ti += tq_i;
-      double* o = po + static_cast<std::size_t>(k) * kForceComponents;
-      o[0] = force.x; o[1] = force.y; o[2] = force.z;
-      o[3] = tq_j.x; o[4] = tq_j.y; o[5] = tq_j.z;
+      if (mixed[j] != 0) {
+        double* o = po + static_cast<std::size_t>(slot_of[k]) * kForceComponents;
+        o[0] = force.x; o[1] = force.y; o[2] = force.z;
+        o[3] = tq_j.x; o[4] = tq_j.y; o[5] = tq_j.z;
+      } else {
+        double* fj = f + kForceComponents * j;
+        fj[0] -= force.x; fj[1] -= force.y; fj[2] -= force.z;
+        fj[3] += tq_j.x; fj[4] += tq_j.y; fj[5] += tq_j.z;
+      }
     }
     while (row < i) flush(row++);
   }
@@ -732,22 +780,34 @@ void System::wall_rows(std::size_t t, std::size_t& bad, std::size_t& bad_speed) 
     hits.clear();
     const double* __restrict po = pair_out_.data();
     const double* __restrict ro = row_out_.data();
+    const std::uint8_t* __restrict mixed = mixed_.data();
+    const std::uint32_t* __restrict owner = row_owner_.data();
     const std::uint32_t* __restrict rs = rev_start_.data();
-    const std::uint32_t* __restrict rk = rev_k_.data();
+    const std::uint32_t* __restrict rv = rev_slot_.data();
+    double* const* bufs = buf_ptr_.data();
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-      // The slots where i is the second particle (rows before i, in row order), then i's own
-      // row: the order in which a one-thread pass accumulated them (the final 0.0 + keeps the
-      // sign of a zero as that pass's buffer sum did).
-      double sum[kForceComponents] = {0, 0, 0, 0, 0, 0};
-      for (std::uint32_t q = rs[i]; q < rs[i + 1]; ++q) {
-        const double* o = po + static_cast<std::size_t>(rk[q]) * kForceComponents;
-        sum[0] -= o[0]; sum[1] -= o[1]; sum[2] -= o[2];
-        sum[3] += o[3]; sum[4] += o[4]; sum[5] += o[5];
-      }
-      const double* own = ro + kForceComponents * i;
+      // The pair forces on i in the order of a one-thread pass: the rows before i in row order,
+      // then i's own row (the 0.0 + gives a zero the sign that pass's buffer sum gave it).
+      // Reached by one thread's rows only: that thread's buffer holds exactly that sum. Mixed:
+      // its slots in row order, then its own row.
       double acc[kForceComponents];
-      for (int k = 0; k < kForceComponents; ++k) acc[k] = 0.0 + (sum[k] + own[k]);
+      if (mixed[i] == 0) {
+        double* bi = bufs[owner[i]] + kForceComponents * i;
+        for (int k = 0; k < kForceComponents; ++k) {
+          acc[k] = 0.0 + bi[k];
+          bi[k] = 0.0;
+        }
+      } else {
+        double sum[kForceComponents] = {0, 0, 0, 0, 0, 0};
+        for (std::uint32_t q = rs[i]; q < rs[i + 1]; ++q) {
+          const double* o = po + static_cast<std::size_t>(rv[q]) * kForceComponents;
+          sum[0] -= o[0]; sum[1] -= o[1]; sum[2] -= o[2];
+          sum[3] += o[3]; sum[4] += o[4]; sum[5] += o[5];
+        }
+        const double* own = ro + kForceComponents * i;
+        for (int k = 0; k < kForceComponents; ++k) acc[k] = 0.0 + (sum[k] + own[k]);
+      }
       Vec3 f{acc[0], acc[1], acc[2] - p_.mass[i] * g};
       Vec3 tq{acc[3], acc[4], acc[5]};
       const double ri = p_.radius[i];
@@ -837,9 +897,13 @@ void System::force_pass() {
     throw ComputeError("contact history layout of the model (stride " + std::to_string(model_.stride) +
                        ") differs from the kernel's (" + std::to_string(Layout::kStride) + ")");
   const auto nt = static_cast<std::size_t>(cfg_.threads);
-  if (pair_out_.size() != nbr_j_.size() * kForceComponents || row_out_.size() != n * kForceComponents ||
-      rev_start_.size() != n + 1)
-    fill_pair_constants();  // (not after a rebuild, which fills them, nor after deserialize)
+  if (thread_buf_.size() != nt) thread_buf_.resize(nt);
+  buf_ptr_.resize(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (thread_buf_[t].size() != n * kForceComponents) thread_buf_[t].assign(n * kForceComponents, 0.0);
+    buf_ptr_[t] = thread_buf_[t].data();
+  }
+  if (mixed_.size() != n || rev_start_.size() != n + 1) index_pairs();  // (rebuilds and deserialize do it)
   if (slots_.size() != nt) slots_.resize(nt);
   if (batch_.size() != nt) batch_.resize(nt);
   for (auto& b : batch_)
@@ -978,8 +1042,10 @@ std::size_t System::memory_bytes() const {
   b += p_.id.capacity() * sizeof(std::int64_t);
   b += (nbr_start_.capacity() + nbr_j_.capacity()) * sizeof(std::uint32_t);
   b += pair_c_.capacity() * sizeof(PairConstants);
-  b += (pair_out_.capacity() + row_out_.capacity()) * sizeof(double);
-  b += (rev_start_.capacity() + rev_k_.capacity()) * sizeof(std::uint32_t);
+  for (const auto& t : thread_buf_) b += t.capacity() * sizeof(double);
+  b += (pair_out_.capacity() + row_out_.capacity()) * sizeof(double) + mixed_.capacity();
+  b += (row_owner_.capacity() + slot_of_.capacity() + rev_start_.capacity() + rev_slot_.capacity()) *
+       sizeof(std::uint32_t);
   for (const auto& t : batch_) b += t.bytes();
   return b;
 }

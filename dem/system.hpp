@@ -136,6 +136,8 @@ class System {
   [[nodiscard]] bool needs_rebuild() const;
   [[nodiscard]] double cutoff(double ri, double rj) const;
   void fill_pair_constants();
+  void index_pairs();
+  [[nodiscard]] std::size_t row_begin(std::size_t part) const;  // first row of thread `part`
   void diverged(std::size_t i, const std::string& what) const;
 
   SystemConfig cfg_;
@@ -199,15 +201,22 @@ class System {
   std::vector<PairBatch> batch_;
   // Wall histories: one record per particle for the floor and for the cone.
   std::vector<double> floor_hist_, cone_hist_;
-  // Results of the pair pass, in a layout that does not depend on how the rows are split
-  // between threads (the forces are then the same bits for every thread count):
-  //  pair_out_[6k..6k+5]: list slot k's force on i and torque on j (zero out of contact);
-  //  row_out_[6i..6i+5]: the force and torque on i summed over its own row, in list order.
-  // The wall pass sums, for each particle j, -force and +torque over the slots of the rows
-  // before it (rev_k_[rev_start_[j] .. rev_start_[j+1]), ascending: row order), then adds its
-  // own row: the order of a one-thread pass. Derived data, not serialized.
+  // Results of the pair pass, summed in an order that does not depend on how the rows are
+  // split between threads: for each particle, the contributions of the rows before it in row
+  // order, then its own row (the order of a one-thread pass). A particle that only one
+  // thread's rows reach ("pure") gets them in that thread's buffer thread_buf_[row_owner_[i]]
+  // (zeroed again by the wall pass that reads it), exactly as one thread would add them. A
+  // particle reached by the rows of several threads ("mixed", near the boundaries of the row
+  // ranges; none with one thread) gets, per pair, the force on i and torque on j in the pair's
+  // slot pair_out_[6 slot_of_[k] ..], and its own row's sum in row_out_[6i ..]; the wall pass
+  // sums its slots rev_slot_[rev_start_[i] .. rev_start_[i+1]) (ascending k: row order), then
+  // its own row. Rebuilt with the neighbour list (index_pairs); derived data, not serialized.
+  std::vector<std::vector<double>> thread_buf_;
+  std::vector<double*> buf_ptr_;
+  std::vector<std::uint32_t> row_owner_;
+  std::vector<std::uint8_t> mixed_;
+  std::vector<std::uint32_t> slot_of_, rev_start_, rev_slot_;
   std::vector<double> pair_out_, row_out_;
-  std::vector<std::uint32_t> rev_start_, rev_k_;
   // One cone contact of the wall pass: the force on the cone and its torque about the tip.
   struct ConeHit {
     Vec3 force, torque;
