@@ -411,8 +411,8 @@ void System::index_pairs() {
     for (std::size_t k = 0; k < nbr_j_.size(); ++k)
       if (mixed[nbr_j_[k]]) rev[fill[nbr_j_[k]]++] = slot[k];
   }
-  const bool any = nslots > 0 || std::find(mixed.begin(), mixed.end(), 1) != mixed.end();
-  if (!any) slot.clear();  // (one thread: nothing is mixed)
+  const bool any = nslots > 0;  // (a mixed particle has a slot; one thread: none)
+  if (!any) slot.clear();
   row_owner_.swap(owner);
   mixed_.swap(mixed);
   slot_of_.swap(slot);

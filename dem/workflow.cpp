@@ -170,12 +170,6 @@ class Fingerprint {
     for (const auto& [k, v] : lines_) t += k + " = " + v + "\n";
     return t;
   }
-  /// The value of `key` ("" if absent).
-  [[nodiscard]] std::string value(const std::string& key) const {
-    for (const auto& [k, v] : lines_)
-      if (k == key) return v;
-    return {};
-  }
   /// Compares a checkpoint's fingerprint text with this one: the first key whose value differs
   /// (or that only one of them has) throws InputError "<where>checkpoint belongs to another
   /// case or run: <key> was <old>, is now <new> ...", unless the key is in `allowed`: those
