@@ -17,6 +17,7 @@
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/hash.hpp"
+#include "core/input_file.hpp"
 #include "core/version.hpp"
 #include "dem/snapshot.hpp"
 
@@ -293,7 +294,7 @@ class CheckpointReader {
   /// its two values; the keys in `allowed` may differ: changes() lists them).
   CheckpointReader(const std::filesystem::path& path, const Fingerprint& expected,
                    const std::vector<std::string>& allowed = {})
-      : in_(read_text_file(path)), where_(path.string() + ": ") {
+      : in_(read_input_bytes(path, kMaxDataInputBytes, "checkpoint")), where_(path.string() + ": ") {
     const std::string magic(kCheckpointMagic);
     if (in_.size() < magic.size() + 1 || in_.compare(0, magic.size(), magic) != 0 ||
         in_[magic.size()] != '\0')

@@ -28,9 +28,13 @@ struct RunOutput {
   std::string csv, checkpoint;
 };
 
-RunOutput penetrate(const fs::path& dir, const std::string& tag, int threads) {
+// `floor`: the stroke may end within a grain diameter of the floor (the 8 mm stroke in the
+// 10 mm tiny layer does: the aim is churning contacts, not a force free of the floor).
+RunOutput penetrate(const fs::path& dir, const std::string& tag, int threads, bool floor = false) {
   RunOutput r;
-  r.code = run_to_end(penetrate_args(dir / "case.toml", dir / tag, threads), dir / (tag + ".log"));
+  auto args = penetrate_args(dir / "case.toml", dir / tag, threads);
+  if (floor) args.emplace_back("--allow-floor-contact");
+  r.code = run_to_end(args, dir / (tag + ".log"));
   r.csv = read_all(dir / tag / "force_depth.csv");
   r.checkpoint = read_all(dir / tag / "checkpoint.bin");
   return r;
@@ -60,7 +64,8 @@ TEST(Determinism, SameSeedAndThreadsGiveBitIdenticalOutputs) {
 TEST(Determinism, OneTwoAndThreeThreadsGiveTheSameBytesOverAnEightMillimetreStroke) {
   const fs::path dir = regression_dir("threads");
   std::ofstream(dir / "case.toml") << stroke_case();
-  const RunOutput t1 = penetrate(dir, "t1", 1), t2 = penetrate(dir, "t2", 2), t3 = penetrate(dir, "t3", 3);
+  const RunOutput t1 = penetrate(dir, "t1", 1, true), t2 = penetrate(dir, "t2", 2, true),
+                  t3 = penetrate(dir, "t3", 3, true);
   ASSERT_EQ(t1.code, 0) << read_all(dir / "t1.log");
   ASSERT_EQ(t2.code, 0) << read_all(dir / "t2.log");
   ASSERT_EQ(t3.code, 0) << read_all(dir / "t3.log");
