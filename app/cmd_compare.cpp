@@ -4,8 +4,6 @@
 // plots/) into --out-dir. Study format: docs/harness.md.
 #include <unistd.h>
 
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -17,13 +15,12 @@
 #include "compare/harness.hpp"
 #include "compare/report.hpp"
 #include "compare/study.hpp"
+#include "app/stop_signal.hpp"
 #include "core/error.hpp"
+#include "core/output.hpp"
 
 namespace granpen::app {
 namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_compare_signal(int) { g_stop.store(true); }
 
 struct CompareOptions {
   std::string study;
@@ -38,16 +35,17 @@ int run(const CompareOptions& o) {
   compare::check_study_files(study);  // before the output folder is created
   if (o.threads < 0)
     throw InputError("--threads = " + std::to_string(o.threads) + " must be >= 0 (0: all cores)");
-  const std::filesystem::path out = o.out_dir.empty() ? "compare-" + study.name : o.out_dir;
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (ec) throw FileError("cannot create output folder '" + out.string() + "': " + ec.message());
+  if (o.out_dir.empty()) require_safe_file_name(study.name, o.study + ": study name");
+  OutputSet outputs;  // the report: written at the end, all files or none
+  compare::add_study_inputs(study, outputs);
+  // Created if missing (removed again if the study fails before anything is put in it), locked.
+  OutputFolder folder(o.out_dir.empty() ? "compare-" + study.name : o.out_dir, "--out-dir");
+  const std::filesystem::path& out = folder.path();
   compare::HarnessControl ctl;
   ctl.out_dir = out;
   ctl.threads = o.threads > 0 ? o.threads : omp_get_max_threads();
-  ctl.stop_requested = [] { return g_stop.load(); };
-  std::signal(SIGINT, on_compare_signal);
-  std::signal(SIGTERM, on_compare_signal);
+  ctl.stop_requested = [] { return stop_requested(); };
+  install_stop_handlers();
   if (!o.quiet) {
     ctl.message = [](const std::string& line) { std::cout << line << std::endl; };
     if (isatty(fileno(stderr)))
@@ -59,13 +57,17 @@ int run(const CompareOptions& o) {
   if (!o.quiet)  // --quiet: no progress; an error is then the only output
     std::cout << "granpen compare: study '" << study.name << "', " << study.cases.size()
               << " cases -> " << out.string() << "\n";
-  const compare::StudyResult result = compare::run_study(study, ctl);
+  const auto result = run_until_stopped("granpen compare", [&] { return compare::run_study(study, ctl); });
+  if (!result) return stop_exit_code();
   compare::ReportOptions ropt;
   ropt.plots = !o.no_plots;
-  const compare::ReportFiles files = compare::write_reports(result, out, ropt);
+  const compare::ReportFiles files = compare::write_reports(*result, out, ropt, outputs);
+  outputs.commit();
+  folder.keep();
+  if (o.quiet) return kExitOk;
   std::cout << "report: " << files.html.string() << "\nsummary: " << files.markdown.string()
             << "\ndata: " << files.results_csv.string() << ", " << files.json.string() << "\n"
-            << files.plots.size() << " plots; wall time " << result.wall_seconds << " s\n";
+            << files.plots.size() << " plots; wall time " << result->wall_seconds << " s\n";
   return kExitOk;
 }
 
@@ -78,7 +80,7 @@ const Registration reg{"compare", 50, [](CLI::App& parent) -> Runner {
   sub->add_option("--out-dir", o->out_dir, "output folder (default compare-<study name>)");
   sub->add_option("--threads", o->threads, "OpenMP threads of the DEM runs (default: all)");
   sub->add_flag("--no-plots", o->no_plots, "tables only (no gnuplot)");
-  sub->add_flag("--quiet", o->quiet, "no progress lines");
+  sub->add_flag("--quiet", o->quiet, "print nothing on success (errors still go to standard error)");
   return [o] { return run(*o); };
 }};
 

@@ -6,8 +6,6 @@
 //   repose CASE.toml          sand pile on a disk (Fig. 3) -> angle of repose, pile.vtp
 #include <unistd.h>
 
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -18,7 +16,9 @@
 #include "app/cmd_dem_export.hpp"
 #include "app/command.hpp"
 #include "app/options.hpp"
+#include "app/stop_signal.hpp"
 #include "core/error.hpp"
+#include "core/output.hpp"
 #include "dem/case.hpp"
 #include "dem/layer.hpp"
 #include "dem/snapshot.hpp"
@@ -26,9 +26,6 @@
 
 namespace granpen::app {
 namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop.store(true); }
 
 const ParamSpec kDepth{"stop_depth", "stop depth", Dimension::kLength, "mm", Range::positive(),
                        std::nullopt, "stop at this tip depth below the free surface"};
@@ -40,16 +37,25 @@ struct DemOptions {
   bool quiet = false;
 };
 
-dem::RunControl control(const DemOptions& o) {
+// The files a DEM command writes into its folder: refused now if one of them is an input or
+// exists and is not a regular file (the workflow writes them during and after the run).
+void check_outputs(const DemOptions& o, const OutputFolder& folder,
+                   std::initializer_list<const char*> names) {
+  OutputSet check;
+  check.input(o.case_file, "case");
+  check.input(o.layer, "--layer");
+  check.input(o.dump, "dump");
+  for (const char* n : names) check.declare(folder.path() / n, "output file");
+}
+
+dem::RunControl control(const DemOptions& o, const OutputFolder& folder) {
   if (o.threads < 0)
     throw InputError("--threads = " + std::to_string(o.threads) + " must be >= 0 (0: all cores)");
   dem::RunControl ctl;
   ctl.threads = o.threads > 0 ? o.threads : omp_get_max_threads();
-  std::filesystem::create_directories(o.out);
-  ctl.out_dir = o.out;
-  ctl.stop_requested = [] { return g_stop.load(); };
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  ctl.out_dir = folder.path();
+  ctl.stop_requested = [] { return stop_requested(); };
+  install_stop_handlers();
   if (!o.quiet && isatty(fileno(stderr))) {
     ctl.progress = [](const dem::Progress& p) {
       // "\033[K" clears the rest of the line (the previous report may have been longer)
@@ -75,19 +81,23 @@ dem::DemCase load(const DemOptions& o) {
 }
 
 int interrupted(const std::string& command, std::int64_t steps, const DemOptions& o) {
-  std::cerr << "granpen dem " << command << ": interrupted after " << steps
-            << " steps; checkpoint written, continue with --resume " << o.out << "\n";
-  return kExitInterrupted;
+  std::cerr << "granpen dem " << command << ": interrupted (" << stop_signal_name() << ") after "
+            << steps << " steps; checkpoint written, continue with --resume " << o.out << "\n";
+  return stop_exit_code();
 }
 
 int run_pack(const DemOptions& o) {
   const dem::DemCase c = load(o);
-  const auto ctl = control(o);
+  OutputFolder folder(o.out, "--out");
+  check_outputs(o, folder, {"checkpoint.bin", "layer.dump", "layer.vtp", "summary.json"});
+  const auto ctl = control(o, folder);
   dem::ResumeOptions opt;
   if (!o.resume.empty()) opt.resume_dir = o.resume;
   const dem::PackResult r = dem::pack(c, ctl, opt);
+  folder.keep();
   if (ctl.progress) std::cerr << "\n";
   if (r.interrupted) return interrupted("pack", r.steps, o);
+  if (o.quiet) return kExitOk;
   std::cout << "inserted " << r.inserted << ", kept " << r.kept << " particles\n"
             << "packing fraction " << r.stats.packing_fraction << ", free surface "
             << r.stats.free_surface * 1e3 << " mm\n"
@@ -100,15 +110,19 @@ int run_penetrate(const DemOptions& o) {
   const dem::DemCase c = load(o);
   if (o.layer.empty()) throw InputError("--layer FILE (a layer dump from `granpen dem pack` or LIGGGHTS) is required");
   const dem::Layer layer = dem::read_dump(o.layer);
-  const auto ctl = control(o);
+  OutputFolder folder(o.out, "--out");
+  check_outputs(o, folder, {"checkpoint.bin", "force_depth.csv", "summary.json"});
+  const auto ctl = control(o, folder);
   dem::PenetrateOptions opt;
   opt.stop_depth = o.depth;
   if (!o.resume.empty()) opt.resume_dir = o.resume;
   if (!o.snapshot_depths.empty())
     opt.snapshot_depths = dem::parse_snapshot_depths(o.snapshot_depths, o.depth.value_or(c.cone.final_depth()));
   const dem::PenetrateResult r = dem::penetrate(c, layer, ctl, opt);
+  folder.keep();
   if (ctl.progress) std::cerr << "\n";
   if (r.interrupted) return interrupted("penetrate", r.steps, o);
+  if (o.quiet) return kExitOk;
   std::cout << r.particles << " particles, " << r.steps << " steps in " << r.wall_seconds << " s ("
             << r.particle_steps_per_second << " particle-steps/s)\n";
   if (!r.rows.empty())
@@ -121,8 +135,10 @@ int run_import(const DemOptions& o) {
   const dem::Layer layer = dem::read_dump(o.dump);
   const dem::Particles p = dem::particles_from_layer(layer, 1.0);
   const dem::LayerStats s = dem::layer_stats(p, layer.width_x, layer.width_y);
-  std::filesystem::create_directories(o.out);
-  dem::write_vtp(std::filesystem::path(o.out) / "layer.vtp", p);
+  OutputFolder folder(o.out, "--out");
+  check_outputs(o, folder, {"layer.vtp"});
+  dem::write_vtp(folder.path() / "layer.vtp", p);
+  folder.keep();
   std::cout << p.size() << " particles, box " << layer.width_x * 1e3 << " x " << layer.width_y * 1e3
             << " mm\npacking fraction " << s.packing_fraction << ", free surface "
             << s.free_surface * 1e3 << " mm, top " << s.top * 1e3 << " mm\nwrote "
@@ -132,12 +148,16 @@ int run_import(const DemOptions& o) {
 
 int run_repose(const DemOptions& o) {
   const dem::DemCase c = load(o);
-  const auto ctl = control(o);
+  OutputFolder folder(o.out, "--out");
+  check_outputs(o, folder, {"checkpoint.bin", "pile.vtp", "profile.csv", "summary.json"});
+  const auto ctl = control(o, folder);
   dem::ResumeOptions opt;
   if (!o.resume.empty()) opt.resume_dir = o.resume;
   const dem::ReposeResult r = dem::repose(c, ctl, opt);
+  folder.keep();
   if (ctl.progress) std::cerr << "\n";
   if (r.interrupted) return interrupted("repose", r.steps, o);
+  if (o.quiet) return kExitOk;
   constexpr double kDeg = 180.0 / 3.14159265358979323846;
   std::cout << "poured " << r.poured << ", " << r.on_disk << " on the disk of radius "
             << c.repose.disk_radius * 1e3 << " mm\npile height " << r.pile_height * 1e3
@@ -155,7 +175,7 @@ const Registration reg{"dem", 40, [](CLI::App& parent) -> Runner {
   auto common = [o](CLI::App* s) {
     s->add_option("--out,-o", o->out, "output folder (created if missing)");
     s->add_option("--threads", o->threads, "OpenMP threads (default: all)");
-    s->add_flag("--quiet", o->quiet, "no progress line");
+    s->add_flag("--quiet", o->quiet, "print nothing on success (no progress line, no summary)");
   };
   auto* pk = sub->add_subcommand("pack", "random insertion, settling, relax, trim (section 2.3)");
   pk->add_option("case", o->case_file, "DEM case TOML (docs/dem-case.md)")->required();

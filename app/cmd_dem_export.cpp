@@ -8,7 +8,7 @@
 
 #include "app/cmd_dem_export.hpp"
 #include "app/options.hpp"
-#include "core/atomic_file.hpp"
+#include "core/output.hpp"
 #include "core/error.hpp"
 #include "dem/case.hpp"
 #include "dem/liggghts_export.hpp"
@@ -33,12 +33,14 @@ int run_export(const ExportOptions& o) {
   opt.cone_segments = o.segments;
   opt.drop_cohesion = o.drop_cohesion;
   const dem::LiggghtsDeck deck = dem::liggghts_deck(c, opt);
-  std::error_code ec;
-  std::filesystem::create_directories(o.dir, ec);
-  if (ec) throw FileError("cannot create output folder '" + o.dir + "': " + ec.message());
-  const std::filesystem::path dir = o.dir;
-  write_file_atomic(dir / dem::kLiggghtsConeStl, deck.cone_stl);
-  write_file_atomic(dir / dem::kLiggghtsInput, deck.input);
+  OutputFolder folder(o.dir, "output folder");
+  const std::filesystem::path& dir = folder.path();
+  OutputSet outputs;
+  outputs.input(o.case_file, "case");
+  outputs.write(dir / dem::kLiggghtsConeStl, deck.cone_stl);
+  outputs.write(dir / dem::kLiggghtsInput, deck.input);
+  outputs.commit();
+  folder.keep();
   std::cout << "wrote " << (dir / dem::kLiggghtsInput).string() << " and "
             << (dir / dem::kLiggghtsConeStl).string() << " (" << deck.inserted
             << " grains inserted, " << deck.penetration_steps << " cone steps)\n"

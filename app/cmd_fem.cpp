@@ -17,10 +17,10 @@
 
 #include "app/command.hpp"
 #include "app/options.hpp"
-#include "core/atomic_file.hpp"
 #include "core/citations.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/output.hpp"
 #include "core/toml_reader.hpp"
 #include "core/units.hpp"
 #include "core/version.hpp"
@@ -190,6 +190,11 @@ class PetscSession {
 
 int run(FemOptions o) {
   merge_case(o);
+  OutputSet outputs;  // out_* may come from the case file: declared once it is read
+  outputs.input(o.case_file, "case file");
+  outputs.declare(o.out_csv, "--csv");
+  outputs.declare(o.out_vtu, "--vtu");
+  outputs.declare(o.json, "--json");
   const fem::PunchProblem problem = build_problem(o);
   const PetscSession petsc(o.petsc_options);
   int rank = 0;
@@ -286,13 +291,17 @@ int run(FemOptions o) {
            : (strip ? std::vector<std::string_view>{"prandtl1920"}
                     : std::vector<std::string_view>{"shield1955"}));
 
-  std::cout << "  limit pressure " << res.limit_pressure << " Pa";
-  if (c > 0.0) std::cout << " ((p - q)/c = " << (res.limit_pressure - q) / c << ")";
-  if (q > 0.0 && c == 0.0) std::cout << " (p/q = " << res.limit_pressure / q << ")";
-  std::cout << (res.plateau ? ", plateau reached" : ", NO plateau (raise displacement)") << "; "
-            << res.elements << " elements, " << res.dofs << " dofs, " << res.newton_iterations
-            << " Newton iterations, " << res.processes << " process(es), " << res.seconds
-            << " s\n";
+  // A failed run writes nothing (and changes no old file): exit 4 with the reason.
+  if (!res.failure.empty()) throw ComputeError(res.failure);
+  if (!o.quiet) {
+    std::cout << "  limit pressure " << res.limit_pressure << " Pa";
+    if (c > 0.0) std::cout << " ((p - q)/c = " << (res.limit_pressure - q) / c << ")";
+    if (q > 0.0 && c == 0.0) std::cout << " (p/q = " << res.limit_pressure / q << ")";
+    std::cout << (res.plateau ? ", plateau reached" : ", NO plateau (raise displacement)") << "; "
+              << res.elements << " elements, " << res.dofs << " dofs, " << res.newton_iterations
+              << " Newton iterations, " << res.processes << " process(es), " << res.seconds
+              << " s\n";
+  }
 
   if (!o.out_csv.empty()) {
     Table t;
@@ -305,24 +314,24 @@ int run(FemOptions o) {
                             static_cast<double>(r.plastic_points), r.seconds};
       for (std::size_t j = 0; j < t.names.size(); ++j) t.columns[j].push_back(row[j]);
     }
-    write_csv(o.out_csv, t);
+    outputs.write(o.out_csv, to_csv(t));
   }
   if (!o.out_vtu.empty()) {
     const auto& f = res.fields;
-    write_file_atomic(o.out_vtu,
-                      mesh::to_vtu(mesh::linear_subdivision(res.mesh),
-                                   {{"u_r_m", f.u_r},
-                                    {"u_z_m", f.u_z},
-                                    {"sigma_rr_Pa", f.sigma_rr},
-                                    {"sigma_zz_Pa", f.sigma_zz},
-                                    {"sigma_tt_Pa", f.sigma_tt},
-                                    {"sigma_rz_Pa", f.sigma_rz},
-                                    {"plastic_strain_eq", f.plastic_strain},
-                                    {"yielded_fraction", f.plastic},
+    outputs.write(o.out_vtu,
+                  mesh::to_vtu(mesh::linear_subdivision(res.mesh),
+                               {{"u_r_m", f.u_r},
+                                {"u_z_m", f.u_z},
+                                {"sigma_rr_Pa", f.sigma_rr},
+                                {"sigma_zz_Pa", f.sigma_zz},
+                                {"sigma_tt_Pa", f.sigma_tt},
+                                {"sigma_rz_Pa", f.sigma_rz},
+                                {"plastic_strain_eq", f.plastic_strain},
+                                {"yielded_fraction", f.plastic},
                                     {"plastic_rate", f.plastic_rate}}));
   }
-  if (!o.json.empty()) write_file_atomic(o.json, js.dump(2) + "\n");
-  if (!res.failure.empty()) throw ComputeError(res.failure);
+  if (!o.json.empty()) outputs.write(o.json, js.dump(2) + "\n");
+  outputs.commit();
   return kExitOk;
 }
 
@@ -358,7 +367,7 @@ const Registration reg{"fem", 35, [](CLI::App& parent) -> Runner {
   sub->add_option("--json", o->json, "JSON summary");
   sub->add_option("--petsc-options", o->petsc_options,
                   "PETSc options, e.g. \"-fem_snes_monitor -fem_pc_type hypre -fem_ksp_type gmres\"");
-  sub->add_flag("--quiet", o->quiet, "no progress lines");
+  sub->add_flag("--quiet", o->quiet, "print nothing on success (errors still go to standard error)");
   return [o] { return run(*o); };
 }};
 

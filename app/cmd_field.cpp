@@ -11,10 +11,10 @@
 
 #include "app/command.hpp"
 #include "app/options.hpp"
-#include "core/atomic_file.hpp"
 #include "core/citations.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/output.hpp"
 #include "core/toml_reader.hpp"
 #include "core/units.hpp"
 #include "core/version.hpp"
@@ -152,6 +152,12 @@ nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::js
 
 int run(FieldOptions o) {
   merge_case(o);
+  OutputSet outputs;  // out_* may come from the case file: declared once it is read
+  outputs.input(o.case_file, "case file");
+  outputs.declare(o.out_vtu, "--out-vtu");
+  outputs.declare(o.out_grid, "--out-grid");
+  outputs.declare(o.out_csv, "--out-csv");
+  outputs.declare(o.json, "--json");
   slipline::Problem problem = build_problem(o);
   slipline::validate(problem.surcharge + problem.cohesion > 0.0 ? problem : [&] {
     slipline::Problem checked = problem;  // the self-weight problem is checked at lambda > 0
@@ -303,7 +309,7 @@ int run(FieldOptions o) {
   if (!o.out_vtu.empty() || !o.out_grid.empty()) {
     const mesh::Triangulation tri = slipline::triangulate(sol);
     const auto fields = slipline::node_fields(sol);
-    if (!o.out_vtu.empty()) write_file_atomic(o.out_vtu, mesh::to_vtu(tri.mesh(), fields));
+    if (!o.out_vtu.empty()) outputs.write(o.out_vtu, mesh::to_vtu(tri.mesh(), fields));
     if (!o.out_grid.empty()) {
       const mesh::Grid grid = slipline::covering_grid(sol, static_cast<std::size_t>(o.grid_n));
       std::vector<std::vector<double>> values;
@@ -312,7 +318,7 @@ int run(FieldOptions o) {
       std::vector<mesh::NamedField> out;
       for (std::size_t i = 0; i < fields.size(); ++i) out.push_back({fields[i].name, gs.fields[i]});
       out.push_back({"inside", gs.inside});
-      write_file_atomic(o.out_grid, mesh::to_vti(grid, out));
+      outputs.write(o.out_grid, mesh::to_vti(grid, out));
     }
   }
   if (!o.out_csv.empty()) {
@@ -323,9 +329,10 @@ int run(FieldOptions o) {
       const double row[] = {w.r, w.z, w.sigma_n, w.tau, w.sigma_z, w.tau_rz};
       for (std::size_t j = 0; j < t.names.size(); ++j) t.columns[j].push_back(row[j]);
     }
-    write_csv(o.out_csv, t);
+    outputs.write(o.out_csv, to_csv(t));
   }
-  if (!o.json.empty()) write_file_atomic(o.json, js.dump(2) + "\n");
+  if (!o.json.empty()) outputs.write(o.json, js.dump(2) + "\n");
+  outputs.commit();
   if (sol.fold.folded)
     std::cerr << "granpen field: warning: " << sol.fold.describe()
               << "; the numbers above come from a folded net\n";

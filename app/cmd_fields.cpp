@@ -12,9 +12,9 @@
 #include "app/command.hpp"
 #include "app/options.hpp"
 #include "compare/fields.hpp"
-#include "core/atomic_file.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/output.hpp"
 #include "core/units.hpp"
 #include "dem/snapshot.hpp"
 
@@ -48,6 +48,8 @@ struct Options {
 };
 
 int run(const Options& o) {
+  OutputSet outputs;
+  outputs.input(o.snapshot, "snapshot");
   compare::FieldsOptions fo;
   fo.width = o.width.value_or(0.0);
   fo.phi = o.phi;
@@ -68,12 +70,14 @@ int run(const Options& o) {
   compare::validate(fo);
   const dem::Snapshot snap = dem::read_snapshot(o.snapshot);
   const compare::FieldsResult r = compare::side_by_side(snap, fo);
-  const std::filesystem::path out(o.out);
-  std::filesystem::create_directories(out);
-  write_file_atomic(out / "fields.vtu", r.vtu);
-  write_file_atomic(out / "fields_grid.vti", r.vti);
-  write_csv(out / "cone_face.csv", r.face);
-  write_file_atomic(out / "fields.json", r.report.dump(2) + "\n");
+  OutputFolder folder(o.out, "--out");
+  const std::filesystem::path& out = folder.path();
+  outputs.write(out / "fields.vtu", r.vtu);
+  outputs.write(out / "fields_grid.vti", r.vti);
+  outputs.write(out / "cone_face.csv", to_csv(r.face));
+  outputs.write(out / "fields.json", r.report.dump(2) + "\n");
+  outputs.commit();
+  folder.keep();
   const auto& js = r.report;
   std::cout << "snapshot: " << snap.size() << " grains, " << snap.contacts.size() << " contacts, tip depth "
             << snap.depth * 1e3 << " mm\n"

@@ -7,10 +7,10 @@
 
 #include "app/command.hpp"
 #include "app/layer_options.hpp"
-#include "core/atomic_file.hpp"
 #include "core/citations.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/output.hpp"
 #include "core/units.hpp"
 #include "core/version.hpp"
 #include "solver/wg_malt_inverse.hpp"
@@ -57,6 +57,10 @@ double column_factor(const std::string& header, const std::string& flag_unit, Di
 }
 
 int run(const InvertOptions& o) {
+  OutputSet outputs;
+  outputs.input(o.curve, "curve");
+  outputs.input(o.layer.material, "--material");
+  outputs.declare(o.json, "--json");
   const Table t = read_csv(o.curve);
   const std::size_t jz = pick_column(t, o.depth_column, {"depth", "z_p", "z"}, "depth");
   const std::size_t jf = pick_column(t, o.force_column, {"F_z", "force", "F_wet", "F"}, "force");
@@ -114,9 +118,10 @@ int run(const InvertOptions& o) {
     j["K_c"] = r.coefficients.K_c;
     j["f_theta"] = r.coefficients.f_theta;
     j["citations"] = citations_json({"iikawa2024", "kang2018"});
-    write_file_atomic(o.json, j.dump(2) + "\n");
+    outputs.write(o.json, j.dump(2) + "\n");
     std::cout << "  summary written to " << o.json << "\n";
   }
+  outputs.commit();
   return kExitOk;
 }
 
@@ -132,7 +137,7 @@ const Registration reg{"invert", 20, [](CLI::App& parent) -> Runner {
   sub->add_option("--force-unit", o->force_unit, "unit of the force column if the header has none (N, mN, kN)");
   sub->add_option("--weighting", o->weighting, "relative (constant relative noise, default) or uniform");
   sub->add_option("--confidence", o->confidence, "confidence level of the intervals (default 0.95)");
-  sub->add_option("--json", o->json, "write phi_deg, cohesion_Pa, their intervals and the residual as JSON");
+  sub->add_option("--json", o->json, "write phi_deg, cohesion_Pa, their intervals and the residual as JSON (- for standard output)");
   return [o] { return run(*o); };
 }};
 

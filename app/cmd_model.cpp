@@ -8,6 +8,7 @@
 #include "app/model_job.hpp"
 #include "app/options.hpp"
 #include "core/error.hpp"
+#include "core/output.hpp"
 #include "core/params.hpp"
 
 namespace granpen::app {
@@ -26,6 +27,10 @@ struct ModelOptions {
 };
 
 int run(const ModelOptions& o) {
+  OutputSet outputs;
+  outputs.input(o.layer.material, "--material");
+  outputs.declare(o.csv, "--out");
+  outputs.declare(o.json, "--json");
   require_in_range("points", static_cast<double>(o.points),
                    Range::closed(2.0, static_cast<double>(kMaxPoints)));
   ModelJob job;
@@ -41,7 +46,8 @@ int run(const ModelOptions& o) {
   job.printed_rows = kPrintedRows;
   if (!o.csv.empty()) job.csv_path = o.csv;
   if (!o.json.empty()) job.json_path = o.json;
-  run_model_job(job, std::cout);
+  run_model_job(job, std::cout, outputs);
+  outputs.commit();
   return kExitOk;
 }
 
@@ -53,8 +59,8 @@ const Registration reg{"model", 10, [](CLI::App& parent) -> Runner {
   add_quantity(sub, "--cohesion", o->cohesion, params::kCohesion);
   add_quantity(sub, "--depth-max", o->depth_max, params::kDepthMax);
   sub->add_option("--points", o->points, "number of depths in the curve [2, 1e7]");
-  sub->add_option("--out", o->csv, "write the curve as CSV (depth_m,R_p_m,V_p_m3,S_p_m2,F_dry_N,F_C_N,F_wet_N)");
-  sub->add_option("--json", o->json, "write a JSON summary (inputs, K_phi, K_c, beta_deg, f_theta, citations)");
+  sub->add_option("--out", o->csv, "write the curve as CSV (depth_m,R_p_m,V_p_m3,S_p_m2,F_dry_N,F_C_N,F_wet_N; - for standard output)");
+  sub->add_option("--json", o->json, "write a JSON summary (inputs, K_phi, K_c, beta_deg, f_theta, citations; - for standard output)");
   return [o] { return run(*o); };
 }};
 

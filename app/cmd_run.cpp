@@ -16,9 +16,7 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -31,11 +29,13 @@
 
 #include "app/command.hpp"
 #include "app/model_job.hpp"
+#include "app/stop_signal.hpp"
 #include "compare/harness.hpp"
 #include "compare/report.hpp"
 #include "compare/study.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/output.hpp"
 #include "core/units.hpp"
 #include "mesh/vtk_writer.hpp"
 #include "solver/slipline.hpp"
@@ -50,9 +50,6 @@ constexpr double kDefaultCohesion = 2.1e3;             // [Pa], largest ANGULAR 
 constexpr std::size_t kDefaultPoints = 100;
 constexpr std::size_t kPrintedRows = 10;
 constexpr std::size_t kFieldRefinement = 60;           // alpha-lines of the slip-line field
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_run_signal(int) { g_stop.store(true); }
 
 // The scaled DEM case of step 3: ANGULAR (Table 1), grains x 1.2 (2.04 / 2.4 / 2.76 mm), a
 // 40 x 40 mm periodic box trimmed at 20 mm (about 2 700 grains), a Theta = 30 deg, R = 8 mm cone
@@ -108,7 +105,8 @@ struct RunOptions {
   int threads = 0;
 };
 
-void slipline_step(const ModelJob& job, const std::filesystem::path& out, const std::string& prefix) {
+void slipline_step(const ModelJob& job, const std::filesystem::path& out, const std::string& prefix,
+                   OutputSet& outputs) {
   slipline::Problem p;
   p.geometry = slipline::Geometry::kCone;
   p.half_angle = job.cone.half_angle;
@@ -128,7 +126,7 @@ void slipline_step(const ModelJob& job, const std::filesystem::path& out, const 
   slipline::validate(p);
   const slipline::Solution sol = slipline::solve(p);
   const auto vtu = out / (prefix + "slipline_field.vtu");
-  write_file_atomic(vtu, mesh::to_vtu(slipline::triangulate(sol).mesh(), slipline::node_fields(sol)));
+  outputs.write(vtu, mesh::to_vtu(slipline::triangulate(sol).mesh(), slipline::node_fields(sol)));
   std::cout << "  cone at full burial (R_p = R), C' = " << p.cohesion << " Pa"
             << (p.surcharge > 0.0 ? " (self-weight net, surcharge q = " + format_number(p.surcharge) + " Pa)"
                                   : std::string())
@@ -174,9 +172,12 @@ int run(const RunOptions& o) {
   // Its DEM case and reference files too: a missing one would stop the run at step 3, after the
   // files of steps 1-2 were written.
   if (user_study) compare::check_study_files(*user_study);
-  std::error_code ec;
-  std::filesystem::create_directories(out / "inputs", ec);
-  if (ec) throw FileError("cannot create output folder '" + o.out_dir + "': " + ec.message());
+  // Every file of steps 1, 2 and 4 is staged here and written at the end, all or none: a
+  // reference that fails to read at step 3 leaves the folder as it was.
+  OutputSet outputs;
+  if (user_study) compare::add_study_inputs(*user_study, outputs);
+  // Created if missing (removed again if the run fails before anything is put in it), locked.
+  OutputFolder folder(out, "--out-dir");
 
   // Steps 1-2: the default's full-scale cone, or each case of the user's study.
   struct Step12 {
@@ -207,14 +208,18 @@ int run(const RunOptions& o) {
   std::cout << "[1/4] closed form (WG-MALT, Eq. 11)\n";
   for (const auto& j : jobs) {
     if (user_study) std::cout << "  " << j.label << "\n";
-    run_model_job(j.job, std::cout);
+    run_model_job(j.job, std::cout, outputs);
   }
-  if (o.model_only) return kExitOk;
+  if (o.model_only) {
+    outputs.commit();
+    folder.keep();
+    return kExitOk;
+  }
 
   std::cout << "[2/4] slip-line field\n";
   for (const auto& j : jobs) {
     try {
-      slipline_step(j.job, out, j.prefix);
+      slipline_step(j.job, out, j.prefix, outputs);
     } catch (const ComputeError& e) {
       std::cout << "  no slip-line field: " << e.what() << "\n";
     }
@@ -227,6 +232,8 @@ int run(const RunOptions& o) {
   } else {
     std::cout << "[3/4] DEM reference: scaled ANGULAR cone (Theta = 30 deg, R = 8 mm, grains x 1.2), "
                  "dry and C = 2.1 kPa\n";
+    // The study reads these at once: written now (the embedded default has no user input).
+    create_folder(out / "inputs", "--out-dir");
     write_file_atomic(out / "inputs" / "default_dem.toml", kDefaultDemCase);
     write_file_atomic(out / "inputs" / "default_study.toml", kDefaultStudy);
     study = compare::load_study(out / "inputs" / "default_study.toml");
@@ -234,9 +241,8 @@ int run(const RunOptions& o) {
   compare::HarnessControl ctl;
   ctl.out_dir = out;
   ctl.threads = o.threads > 0 ? o.threads : omp_get_max_threads();
-  ctl.stop_requested = [] { return g_stop.load(); };
-  std::signal(SIGINT, on_run_signal);
-  std::signal(SIGTERM, on_run_signal);
+  ctl.stop_requested = [] { return stop_requested(); };
+  install_stop_handlers();
   ctl.message = [](const std::string& line) { std::cout << line << std::endl; };
   const bool tty = isatty(fileno(stdout));
   ctl.dem_progress = [tty, last = -1](const std::string& phase, double done) mutable {
@@ -251,11 +257,16 @@ int run(const RunOptions& o) {
     last = pct;
     std::fflush(stdout);
   };
-  const compare::StudyResult result = compare::run_study(study, ctl);
+  const auto finished = run_until_stopped("granpen run", [&] { return compare::run_study(study, ctl); });
   if (tty) std::cout << "\n";
+  if (!finished) return stop_exit_code();
+  const compare::StudyResult& result = *finished;
 
   std::cout << "[4/4] report\n";
-  const compare::ReportFiles files = compare::write_reports(result, out / "report");
+  const compare::ReportFiles files =
+      compare::write_reports(result, outputs.folder(out / "report"), {}, outputs);
+  outputs.commit();
+  folder.keep();
   for (const auto& c : result.cases) {
     const std::string lead = result.cases.size() > 1 ? "  " + c.spec.name + ": " : "  ";
     if (c.d_ts) std::cout << lead << "D_TS = " << c.d_ts->mean << " +- " << c.d_ts->sd << "\n";

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <map>
 
@@ -83,6 +84,11 @@ int main(int argc, char** argv) {
     name_active();
     std::cerr << active << ": error: " << e.what() << "\n";
     return kExitComputeError;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the output layer did not foresee (a loop of links, ...): a file error naming it.
+    name_active();
+    std::cerr << active << ": error: '" << e.path1().string() << "': " << e.code().message() << "\n";
+    return kExitFileError;
   } catch (const std::exception& e) {
     std::cerr << active << ": internal error: " << e.what() << "\n";
     return 1;

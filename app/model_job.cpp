@@ -7,7 +7,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/atomic_file.hpp"
 #include "core/citations.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
@@ -34,7 +33,7 @@ void require_finite_curve(const ModelJob& job, const Table& table) {
 
 }  // namespace
 
-void run_model_job(const ModelJob& job, std::ostream& out) {
+void run_model_job(const ModelJob& job, std::ostream& out, OutputSet& outputs) {
   if (!std::isfinite(job.depth_max) || !std::isfinite(wgmalt::burial_depth(job.cone)))
     throw InputError("radius R = " + format_number(job.cone.radius) +
                      " m is too large: the burial depth R / tan(Theta) overflows");
@@ -73,9 +72,9 @@ void run_model_job(const ModelJob& job, std::ostream& out) {
     out << line;
   }
 
-  // Write every file to a temporary name first, then rename: a failure leaves no partial output.
+  // Staged: the caller renames every file into place once the whole command has succeeded.
   if (job.csv_path) {
-    write_csv(*job.csv_path, table);
+    outputs.write(*job.csv_path, to_csv(table));
     out << "  curve written to " << job.csv_path->string() << "\n";
   }
   if (job.json_path) {
@@ -101,7 +100,7 @@ void run_model_job(const ModelJob& job, std::ostream& out) {
     j["K_phi_note"] = "K_phi from the reconstructed A(eta, phi) by converged quadrature "
                       "(docs/theory/wg-malt.md), not the printed value";
     j["citations"] = citations_json({"iikawa2024", "kang2018", "reissner1924"});
-    write_file_atomic(*job.json_path, j.dump(2) + "\n");
+    outputs.write(*job.json_path, j.dump(2) + "\n");
     out << "  summary written to " << job.json_path->string() << "\n";
   }
 }

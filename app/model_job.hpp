@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/material.hpp"
+#include "core/output.hpp"
 #include "solver/wg_malt.hpp"
 
 namespace granpen::app {
@@ -22,7 +23,8 @@ struct ModelJob {
   std::optional<std::filesystem::path> json_path;
 };
 
-/// Computes the curve, prints the coefficients and a short table to `out`, writes the files.
-void run_model_job(const ModelJob& job, std::ostream& out);
+/// Computes the curve, prints the coefficients and a short table to `out`, stages the files
+/// in `outputs` (written when the caller commits them).
+void run_model_job(const ModelJob& job, std::ostream& out, OutputSet& outputs);
 
 }  // namespace granpen::app

@@ -11,6 +11,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/hash.hpp"
+#include "core/output.hpp"
 #include "core/units.hpp"
 #include "core/version.hpp"
 #include "dem/case.hpp"
@@ -62,7 +63,7 @@ void write_stamp(const std::filesystem::path& file, const std::string& stamp, do
 
 dem::RunControl dem_control(const HarnessControl& ctl, const std::filesystem::path& dir,
                             const std::string& label) {
-  std::filesystem::create_directories(dir);
+  create_folder(dir, "DEM run folder");
   dem::RunControl rc;
   rc.threads = ctl.threads;
   rc.out_dir = dir;
@@ -80,6 +81,7 @@ dem::RunControl dem_control(const HarnessControl& ctl, const std::filesystem::pa
 // dry and wet runs of every cone of the study (section 2.3: pack with C = 0, then set C).
 std::filesystem::path layer_for(const dem::DemCase& dc, const std::string& case_text,
                                 const HarnessControl& ctl, StudyResult& totals) {
+  require_safe_file_name(dc.name, dc.source.string() + ": DEM case name");
   const std::string key = dc.name + "_seed" + std::to_string(dc.pack.seed);
   const auto dir = ctl.out_dir / "dem" / "layers" / key;
   const std::string stamp = stable_hash(std::string(kVersion) + "\npack\n" + case_text);

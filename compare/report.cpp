@@ -115,9 +115,7 @@ class Plot {
   Plot(std::string file, std::string title, std::string xlabel, std::string ylabel, bool logx,
        bool logy)
       : file_(std::move(file)) {
-    head_ << "set encoding utf8\nset terminal svg size 640,440 enhanced font 'sans,11' background rgb 'white'\n"
-          << "set output '" << file_ << "'\n"
-          << "set title \"" << title << "\"\nset xlabel \"" << xlabel << "\"\nset ylabel \""
+    head_ << "set title \"" << title << "\"\nset xlabel \"" << xlabel << "\"\nset ylabel \""
           << ylabel << "\"\nset grid\nset key outside right top\n";
     if (logx) head_ << "set logscale x\nset format x '10^{%L}'\n";
     if (logy) head_ << "set logscale y\nset format y '10^{%L}'\n";
@@ -137,8 +135,11 @@ class Plot {
   }
   void set(const std::string& line) { head_ << line << "\n"; }
   [[nodiscard]] bool empty() const { return clauses_.empty(); }
-  [[nodiscard]] std::string script() const {
-    std::string s = head_.str() + data_.str() + "plot ";
+  // The gnuplot script drawing into `output` (the file of the plot, or a temporary for it).
+  [[nodiscard]] std::string script(const std::string& output) const {
+    std::string s = "set encoding utf8\nset terminal svg size 640,440 enhanced font 'sans,11' "
+                    "background rgb 'white'\nset output '" + output + "'\n" +
+                    head_.str() + data_.str() + "plot ";
     for (std::size_t i = 0; i < clauses_.size(); ++i) s += (i ? ", \\\n     " : "") + clauses_[i];
     return s + "\n";
   }
@@ -259,24 +260,29 @@ Plot ratio_plot_fig9(const StudyResult& r, const std::string& mat, const std::fi
   return p;
 }
 
-void render(const Plot& p, const std::filesystem::path& dir, const ReportOptions& opt,
-            ReportFiles& files) {
-  if (p.empty()) return;
+// Draws `p` into a temporary that `outputs` renames to the plot's file at commit; returns the
+// SVG. The script kept beside it (plots/*.gp) draws into the final name.
+std::string render(const Plot& p, const std::filesystem::path& dir, const ReportOptions& opt,
+                   ReportFiles& files, OutputSet& outputs) {
   const std::filesystem::path svg(p.file());
   const auto script = dir / (svg.stem().string() + ".gp");
-  write_file_atomic(script, p.script());
-  const auto log = dir / (svg.stem().string() + ".log");
-  const std::string cmd = shell_quote(opt.gnuplot) + " " + shell_quote(script.string()) + " > " +
+  outputs.write(script, p.script(svg.string()));
+  const auto drawn = outputs.reserve(svg);
+  const auto run_script = outputs.scratch(script);
+  write_file_atomic(run_script, p.script(drawn.string()));
+  const auto log = outputs.scratch(dir / (svg.stem().string() + ".log"));
+  const std::string cmd = shell_quote(opt.gnuplot) + " " + shell_quote(run_script.string()) + " > " +
                           shell_quote(log.string()) + " 2>&1";
   const int rc = std::system(cmd.c_str());
-  if (rc != 0 || !std::filesystem::exists(svg)) {
+  std::error_code ec;
+  if (rc != 0 || std::filesystem::file_size(drawn, ec) == 0 || ec) {
     std::string msg;
     try { msg = read_text_file(log); } catch (const FileError&) {}
     throw ComputeError("gnuplot failed on " + script.string() + " (exit " + std::to_string(rc) +
                        "): " + msg.substr(0, 400));
   }
-  std::filesystem::remove(log);
   files.plots.push_back(svg);
+  return read_text_file(drawn);
 }
 
 std::string strip_xml_header(const std::string& svg) {
@@ -458,10 +464,16 @@ std::string markdown_summary(const StudyResult& r) {
 
 ReportFiles write_reports(const StudyResult& r, const std::filesystem::path& out_dir,
                           const ReportOptions& opt) {
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir / "series", ec);
-  std::filesystem::create_directories(out_dir / "plots", ec);
-  if (ec) throw FileError("cannot create output folder '" + out_dir.string() + "': " + ec.message());
+  OutputSet outputs;
+  ReportFiles files = write_reports(r, out_dir, opt, outputs);
+  outputs.commit();
+  return files;
+}
+
+ReportFiles write_reports(const StudyResult& r, const std::filesystem::path& out_dir,
+                          const ReportOptions& opt, OutputSet& outputs) {
+  outputs.folder(out_dir / "series");
+  outputs.folder(out_dir / "plots");
   ReportFiles files;
   // Data: one CSV per series, a results table, the coefficients, the JSON.
   std::ostringstream res;
@@ -486,18 +498,18 @@ ReportFiles write_reports(const StudyResult& r, const std::filesystem::path& out
                    evaluate(run.force.depth, [&](double z) {
                      return dry_force_eq10(c.closed, z) + cohesive_force(c.closed, run.cohesion, z);
                    })};
-      write_csv(out_dir / "series" / (tag(c, run) + ".csv"), t);
+      outputs.write(out_dir / "series" / (tag(c, run) + ".csv"), to_csv(t));
       if (run.f_c) {
         Table f;
         f.names = {"depth_m", "F_C_N", "KcCSp_N"};
         f.columns = {run.f_c->depth, run.f_c->force,
                      evaluate(run.f_c->depth, [&](double z) { return cohesive_force(c.closed, run.cohesion, z); })};
-        write_csv(out_dir / "series" / (tag(c, run) + "_F_C.csv"), f);
+        outputs.write(out_dir / "series" / (tag(c, run) + "_F_C.csv"), to_csv(f));
       }
     }
   }
   files.results_csv = out_dir / "results.csv";
-  write_file_atomic(files.results_csv, res.str());
+  outputs.write(files.results_csv, res.str());
   std::ostringstream co;
   co << "case,material,phi_deg,half_angle_deg,radius_m,f_theta,K_phi_closed,K_phi_slipline,K_c_closed,"
         "K_c_slipline,mu_og,K_phi_slipline_mu_og,K_c_slipline_mu_og\n";
@@ -510,20 +522,19 @@ ReportFiles write_reports(const StudyResult& r, const std::filesystem::path& out
        << (c.slipline_rough ? num(c.slipline_rough->K_phi, 8) : "") << ","
        << (c.slipline_rough ? num(c.slipline_rough->K_c, 8) : "") << "\n";
   files.coefficients_csv = out_dir / "coefficients.csv";
-  write_file_atomic(files.coefficients_csv, co.str());
+  outputs.write(files.coefficients_csv, co.str());
   files.json = out_dir / "study.json";
-  write_file_atomic(files.json, study_json(r).dump(1) + "\n");
+  outputs.write(files.json, study_json(r).dump(1) + "\n");
   const std::string md = markdown_summary(r);
   files.markdown = out_dir / "summary.md";
-  write_file_atomic(files.markdown, md);
+  outputs.write(files.markdown, md);
 
   // Plots (gnuplot SVG), in the order of the paper's figures.
   const auto pdir = out_dir / "plots";
   std::vector<std::pair<std::string, std::string>> figures;  // caption, svg
   auto draw = [&](const Plot& p, const std::string& caption) {
     if (!opt.plots || p.empty()) return;
-    render(p, pdir, opt, files);
-    figures.emplace_back(caption, read_text_file(p.file()));
+    figures.emplace_back(caption, render(p, pdir, opt, files, outputs));
   };
   for (const auto& mat : materials(r))
     draw(force_plot(r, mat, 0.0, 0, pdir, "fig4_" + mat),
@@ -576,7 +587,7 @@ ReportFiles write_reports(const StudyResult& r, const std::filesystem::path& out
   for (auto k : report_citations(r)) h << "<li>" << html_escape(std::string(citation(k).short_form)) << " [" << k << "]</li>\n";
   h << "</ul>\n</body></html>\n";
   files.html = out_dir / "report.html";
-  write_file_atomic(files.html, h.str());
+  outputs.write(files.html, h.str());
   return files;
 }
 

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "compare/harness.hpp"
+#include "core/output.hpp"
 
 namespace granpen::compare {
 
@@ -27,10 +28,13 @@ nlohmann::json study_json(const StudyResult& r);
 /// The Markdown summary (tables per case and of the coefficients).
 std::string markdown_summary(const StudyResult& r);
 
-/// Writes everything into `out_dir` (created if missing), each file atomically. Throws
+/// Writes everything into `out_dir` (created if missing), all files or none. Throws
 /// ComputeError if gnuplot fails (with its message), FileError if a file cannot be written.
 ReportFiles write_reports(const StudyResult& r, const std::filesystem::path& out_dir,
                           const ReportOptions& opt = {});
+/// The same, staged in `outputs`: nothing is written until the caller commits them.
+ReportFiles write_reports(const StudyResult& r, const std::filesystem::path& out_dir,
+                          const ReportOptions& opt, OutputSet& outputs);
 
 /// The citation keys of the models a study report uses.
 std::vector<std::string_view> report_citations(const StudyResult& r);

@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/output.hpp"
 #include "core/toml_reader.hpp"
 #include "core/units.hpp"
 
@@ -153,6 +154,9 @@ Study parse_study(const std::string& text, const std::string& source,
       throw InputError(source + ": cases." + std::string(key.str()) + " must be a table [cases." +
                        std::string(key.str()) + "]");
     const std::string name(key.str());
+    // The name becomes part of file names in the output folder (series, DEM runs, `run`'s
+    // curves): it must stay one plain component there.
+    require_safe_file_name(name, source + ": case name");
     st.cases.push_back(parse_case(cases.section(name), name, base_dir));
   }
   if (st.cases.empty()) throw InputError(source + ": no [cases.NAME] tables: the study is empty");
@@ -173,6 +177,14 @@ void check_study_files(const Study& study) {
   for (const auto& c : study.cases) {
     if (c.dem_case) need(*c.dem_case, c, "dem_case");
     for (const auto& f : c.references) need(f, c, "reference");
+  }
+}
+
+void add_study_inputs(const Study& study, OutputSet& outputs) {
+  outputs.input(study.source, "study");
+  for (const auto& c : study.cases) {
+    if (c.dem_case) outputs.input(*c.dem_case, "dem_case of case " + c.name);
+    for (const auto& f : c.references) outputs.input(f, "reference of case " + c.name);
   }
 }
 

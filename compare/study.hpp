@@ -14,6 +14,8 @@
 #include "core/schema.hpp"
 #include "solver/wg_malt.hpp"
 
+#include "core/output.hpp"
+
 namespace granpen::compare {
 
 struct StudyCase {
@@ -52,5 +54,9 @@ Study load_study(const std::filesystem::path& path);
 /// Refuses a study whose DEM case file or reference force files are missing (FileError naming
 /// the file and its case). Commands call it before they create any output.
 void check_study_files(const Study& study);
+
+/// Records the study file and the files it names as inputs of `outputs` (no output may
+/// replace one of them).
+void add_study_inputs(const Study& study, OutputSet& outputs);
 
 }  // namespace granpen::compare

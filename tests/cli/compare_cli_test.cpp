@@ -48,7 +48,7 @@ TEST(CompareCli, CsvReferencesGiveTheirRatiosAndAReport) {
   const auto dir = scratch_dir("compare_ok");
   write_references(dir);
   std::ofstream(dir / "study.toml") << kStudy;
-  const auto r = run_granpen("compare study.toml --out-dir out --quiet", dir);
+  const auto r = run_granpen("compare study.toml --out-dir out", dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("report: out/report.html"));
   const auto j = nlohmann::json::parse(read_text_file(dir / "out/study.json"));

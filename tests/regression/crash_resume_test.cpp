@@ -101,8 +101,9 @@ TEST_F(CrashResume, SigkillSigintSigtermThenResumeGiveTheSameForceDepthSeries) {
     const fs::path out = *dir_ / tag;
     const int status = run_and_kill(out, sig, tag);
     ASSERT_TRUE(WIFEXITED(status)) << "status " << status;
-    // The run stops at the next step, writes a checkpoint and says how to continue.
-    EXPECT_EQ(WEXITSTATUS(status), 130) << read_all(*dir_ / (tag + ".log"));
+    // The run stops at the next step, writes a checkpoint and says how to continue; the exit
+    // code is 128 + the signal.
+    EXPECT_EQ(WEXITSTATUS(status), 128 + sig) << read_all(*dir_ / (tag + ".log"));
     EXPECT_THAT(read_all(*dir_ / (tag + ".log")), HasSubstr("continue with --resume"));
     check_resume_matches(out, tag);
   }
