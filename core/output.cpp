@@ -156,6 +156,14 @@ OutputFolder::OutputFolder(std::filesystem::path dir, std::string what) : dir_(s
     remove_empty_folders(created_);
     throw;
   }
+  // Locked: no other granpen writes here now, so the temporaries of ended processes anywhere
+  // below (a killed run's checkpoint, a DEM run folder of a study) can go.
+  remove_stale_temporaries(dir_);
+  std::error_code ec;
+  for (std::filesystem::recursive_directory_iterator it(dir_, ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code e2;
+    if (it->is_directory(e2) && !it->is_symlink(e2)) remove_stale_temporaries(it->path());
+  }
 }
 
 OutputFolder::~OutputFolder() {

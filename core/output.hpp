@@ -74,8 +74,9 @@ std::vector<std::filesystem::path> create_folder(const std::filesystem::path& di
 void remove_empty_folders(const std::vector<std::filesystem::path>& created);
 
 /// An output folder for one command. Refuses "-", an existing file that is not a folder and
-/// an unresolvable path; creates the folder (and missing parents) if needed; locks it. If the
-/// command ends without keep() (an error), folders it created are removed again when empty.
+/// an unresolvable path; creates the folder (and missing parents) if needed; locks it; removes
+/// the temporaries of ended processes in it and its subfolders. If the command ends without
+/// keep() (an error), folders it created are removed again when empty.
 class OutputFolder {
  public:
   OutputFolder(std::filesystem::path dir, std::string what);

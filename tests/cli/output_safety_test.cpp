@@ -245,7 +245,7 @@ TEST(OutputSafety, LoopsAndFilesWhereAFolderIsExpectedAreFileErrors) {
 
 // Issue repro 10: killed runs left "*.tmp.PID.N" files behind for good. Temporaries now carry
 // their pid in a recognisable name; the next run into the folder removes those of processes
-// that have ended (here a fabricated one of a reaped child, and one in a subfolder of a study).
+// that have ended (here fabricated ones of a reaped child, also in subfolders of a study).
 TEST(OutputSafety, TemporariesOfEndedRunsAreRemovedByTheNextRun) {
   const auto dir = scratch_dir("out_stale");
   const pid_t child = ::fork();
@@ -261,10 +261,13 @@ TEST(OutputSafety, TemporariesOfEndedRunsAreRemovedByTheNextRun) {
   write_reference(dir / "ref.csv");
   std::ofstream(dir / "study.toml") << study_with("a", "ref.csv");
   fs::create_directories(dir / "out" / "series");
+  fs::create_directories(dir / "out" / "dem" / "runs" / "a_C0");  // a folder this study does not write in
   std::ofstream(dir / "out" / "series" / stale) << "half a file";
+  std::ofstream(dir / "out" / "dem" / "runs" / "a_C0" / stale) << "half a checkpoint";
   const auto r = run_granpen("compare study.toml --out-dir out --no-plots", dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_FALSE(fs::exists(dir / "out" / "series" / stale));
+  EXPECT_FALSE(fs::exists(dir / "out" / "dem" / "runs" / "a_C0" / stale));
   for (const auto& e : fs::recursive_directory_iterator(dir))
     EXPECT_FALSE(is_temporary_name(e.path().filename().string())) << e.path();
   fs::remove_all(dir);
