@@ -551,7 +551,8 @@ py::dict dem_pack(const py::object& case_file, const py::object& out_dir, const 
 
 py::dict dem_penetrate(const py::object& case_file, const py::object& layer_file,
                        const py::object& out_dir, const py::object& progress, int threads,
-                       const py::object& stop_depth, const py::object& resume) {
+                       const py::object& stop_depth, const py::object& resume,
+                       bool allow_floor_contact) {
   const dem::DemCase c = load_dem_case(case_file);
   const dem::Layer layer = dem::read_dump(path_of(layer_file, "layer"));
   const std::filesystem::path out = path_of(out_dir, "out_dir");
@@ -561,6 +562,7 @@ py::dict dem_penetrate(const py::object& case_file, const py::object& layer_file
     require_in_range("stop_depth", *opt.stop_depth, Range::positive(), 1e3, "mm");
   }
   opt.resume_dir = resume_of(resume);
+  opt.allow_floor_contact = allow_floor_contact;
   PyRun run(progress);
   const dem::RunControl ctl = run.control(out, threads);
   dem::PenetrateResult r;
@@ -749,10 +751,11 @@ PYBIND11_MODULE(granpen, m) {
   m.def("dem_penetrate", &dem_penetrate, py::arg("case_file"), py::arg("layer"),
         py::arg("out_dir"), py::kw_only(), py::arg("progress") = py::none(),
         py::arg("threads") = 1, py::arg("stop_depth") = py::none(),
-        py::arg("resume") = py::none(),
+        py::arg("resume") = py::none(), py::arg("allow_floor_contact") = false,
         "DEM cone penetration (granpen dem penetrate) into the layer dump `layer`: returns the "
         "force-depth arrays depth [m], force (F_z) [N], fx, fy, time [s], and writes "
-        "force_depth.csv, summary.json and checkpoint.bin into out_dir. progress and "
+        "force_depth.csv, summary.json and checkpoint.bin into out_dir. A stop depth within a "
+        "grain diameter of the floor is refused unless allow_floor_contact=True. progress and "
         "interruption as dem_pack.");
 
   m.def(

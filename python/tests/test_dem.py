@@ -79,20 +79,26 @@ def test_exception_from_progress_stops_with_a_checkpoint_and_resume_finishes(pac
 
 
 def test_ctrl_c_interrupts_the_run(packed, tmp_path):
-    # SIGINT 0.3 s into an 8 mm penetration (several seconds): the stop hook sees it through
+    # SIGINT 0.3 s into a 6 mm penetration (seconds): the stop hook sees it through
     # PyErr_CheckSignals, the engine writes its checkpoint and the KeyboardInterrupt is raised.
     timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
     timer.start()
     try:
         with pytest.raises(KeyboardInterrupt):
             granpen.dem_penetrate(TINY_DEM_CASE, packed[1]["layer_file"], tmp_path,
-                                  stop_depth="8 mm")
+                                  stop_depth="6 mm")
     finally:
         timer.cancel()
     assert (tmp_path / "checkpoint.bin").exists()
     with open(tmp_path / "force_depth.csv") as f:
         rows = list(csv.DictReader(f))
-    assert not rows or float(rows[-1]["depth_m"]) < 7.5e-3  # stopped before the end
+    assert not rows or float(rows[-1]["depth_m"]) < 5.5e-3  # stopped before the end
+
+
+def test_floor_contact_needs_its_flag(packed, tmp_path):
+    # The tiny layer is 10 mm thick with grains up to 3.45 mm: 8 mm reaches the floor.
+    with pytest.raises(ValueError, match="allow-floor-contact"):
+        granpen.dem_penetrate(TINY_DEM_CASE, packed[1]["layer_file"], tmp_path, stop_depth="8 mm")
 
 
 def test_bad_arguments(packed, tmp_path):
