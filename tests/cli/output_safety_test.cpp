@@ -173,8 +173,9 @@ TEST(OutputSafety, StudyWithAMalformedReferenceChangesNoOldFileAndAddsNothing) {
 }
 
 // Issue repro 10: `fem` that ends with exit 4 (no convergence) overwrote an existing CSV with
-// one row. Now a failed run writes nothing.
-TEST(OutputSafety, FemThatDoesNotConvergeLeavesTheOldFilesAlone) {
+// one row. Now a failed run writes nothing. (Suite FemCli: the tests that start MPI, which the
+// CI sanitizer job runs with full stacks for its leak suppressions, .ci/run.)
+TEST(FemCli, FailedRunLeavesTheOldFilesAlone) {
   const auto dir = scratch_dir("out_fem_fail");
   std::ofstream(dir / "curve.csv") << "old\n";
   const auto r = run_granpen(
@@ -393,7 +394,13 @@ TEST(OutputSafety, QuietPrintsNothingOnSuccess) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(r.output, "");
   EXPECT_TRUE(fs::exists(dir / "out" / "report.html"));
-  r = run_granpen(
+  fs::remove_all(dir);
+}
+
+// The same for `fem` (suite FemCli: it starts MPI, see above).
+TEST(FemCli, QuietPrintsNothingOnSuccess) {
+  const auto dir = scratch_dir("out_quiet_fem");
+  const auto r = run_granpen(
       "fem --symmetry axisymmetric --youngs-modulus 1MPa --poisson-ratio 0.49 --cohesion 1kPa --phi 0deg "
       "--radius 1m --h-edge 0.1m --h-far 1m --displacement 0.05m --increments 12 --quiet --json fem.json",
       dir);
