@@ -168,12 +168,24 @@ TEST(InputConsistency, ADirectoryIsNotReadAsAnEmptyFile) {
   }
 }
 
+// The shell command that caps the address space of the granpen under test (`kb` KiB), so that
+// a regression cannot take the machine's memory. AddressSanitizer reserves terabytes of
+// address space for its shadow memory at start-up, so a sanitizer build runs without the cap.
+std::string address_limit(const char* kb) {
+#if defined(__SANITIZE_ADDRESS__)
+  (void)kb;
+  return "";
+#else
+  return std::string("ulimit -v ") + kb;
+#endif
+}
+
 TEST(InputConsistency, InputsAreReadWithASizeLimit) {
   const auto dir = scratch_dir("consistency_size");
   // A character device: refused before a byte is read (it once grew to 18.7 GB in 60 s). The
   // address-space limit keeps a regression from taking the machine's memory.
   auto r = run_granpen("model --material /dev/zero --half-angle 30deg --radius 1mm", dir,
-                       "ulimit -v 2000000");
+                       address_limit("2000000"));
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_THAT(r.output, HasSubstr("material file '/dev/zero' is a character device, not a regular file"));
   expect_one_error_line(r, "granpen model");
@@ -184,10 +196,10 @@ TEST(InputConsistency, InputsAreReadWithASizeLimit) {
     std::ofstream(dir / "big.csv");
     fs::resize_file(dir / "big.csv", (std::uintmax_t{4} << 30) + 1);
   }
-  r = run_granpen("field big.toml", dir, "ulimit -v 2000000");
+  r = run_granpen("field big.toml", dir, address_limit("2000000"));
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_THAT(r.output, HasSubstr("big.toml' is larger than the limit of 64 MiB"));
-  r = run_granpen(std::string("invert big.csv ") + kCone, dir, "ulimit -v 2000000");
+  r = run_granpen(std::string("invert big.csv ") + kCone, dir, address_limit("2000000"));
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_THAT(r.output, HasSubstr("big.csv' is larger than the limit of 4 GiB"));
   fs::remove(dir / "big.csv");
@@ -198,7 +210,7 @@ TEST(InputConsistency, FieldRefusesAnNWhoseNetDoesNotFitInMemory) {
   // n = 20000 is inside [2, 20000] but needs far more than 1 GB: refused before the net is
   // built (a solve would end in std::bad_alloc under this limit), naming the n that fits.
   const auto r = run_granpen("field --phi 30deg --radius 10mm --surcharge 1kPa --n 20000", dir,
-                             "ulimit -v 1000000");
+                             address_limit("1000000"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("refinement n = 20000 needs about"));
   EXPECT_THAT(r.output, HasSubstr("the largest n that fits is "));

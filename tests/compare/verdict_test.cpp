@@ -171,7 +171,8 @@ TEST(Verdict, TheStudysTolerancesAreUsed) {
   StudyResult r = study_of(s, 1.3, 0.0, 1e-3);
   EXPECT_EQ(find(study_verdicts(r), "D_TS").outcome, Outcome::kDisagree);
   r.study.verdict.ratio_tolerance = 0.4;
-  const Verdict& ts = find(study_verdicts(r), "D_TS");
+  const auto verdicts = study_verdicts(r);
+  const Verdict& ts = find(verdicts, "D_TS");
   EXPECT_EQ(ts.outcome, Outcome::kAgree);
   EXPECT_EQ(ts.tolerance, "1 +- 40 %");
 }
