@@ -1,6 +1,6 @@
 # granpen: resistive force on a cone pushed into a dry or wet granular layer.
-# One library target per source folder (granpen::core, granpen::solver, ...), the `granpen`
-# executable in app/, GoogleTest suites under tests/ (mirroring the source folders), benchmarks
+# One library target per source folder (granpen::core, granpen::closedform, ...), the `granpen`
+# and `granpen-fem` executables in app/, GoogleTest suites under tests/ (mirroring the source folders), benchmarks
 # under bench/, the Python module in python/. Dependencies are Debian packages (see
 # scripts/packages.txt).
 cmake_minimum_required(VERSION 3.25)
@@ -31,12 +31,18 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Threads REQUIRED)
+# PETSc (fem/ only) through Debian's petsc-dev pkg-config file, which leaves out its MPI
+# (OpenMPI): mpi.h and libmpi come from FindMPI.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc)
+find_package(MPI REQUIRED COMPONENTS C)
 
 configure_file(core/version.hpp.in ${PROJECT_BINARY_DIR}/generated/core/version.hpp @ONLY)
 
-# Source folders in dependency order: core <- mesh <- solver, core <- dem, {solver, dem, mesh} <- compare <- app.
-# A folder takes part once it has its own CMakeLists.txt.
-foreach(folder core mesh solver dem compare app)
+# Source folders in dependency order: core <- closedform; core <- mesh <- {slipline, fem};
+# core <- dem; {closedform, slipline, dem} <- compare <- app. fem (PETSc, MPI) is linked only by
+# granpen-fem, tests/fem and the benchmarks.
+foreach(folder core closedform mesh slipline fem dem compare app)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${folder}/CMakeLists.txt)
     add_subdirectory(${folder})
   endif()

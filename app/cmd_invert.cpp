@@ -13,7 +13,7 @@
 #include "core/output.hpp"
 #include "core/units.hpp"
 #include "core/version.hpp"
-#include "solver/wg_malt_inverse.hpp"
+#include "closedform/wg_malt_inverse.hpp"
 
 namespace granpen::app {
 namespace {

@@ -39,8 +39,8 @@
 #include "core/output.hpp"
 #include "core/units.hpp"
 #include "mesh/vtk_writer.hpp"
-#include "solver/slipline.hpp"
-#include "solver/slipline_field.hpp"
+#include "slipline/slipline.hpp"
+#include "slipline/slipline_field.hpp"
 
 namespace granpen::app {
 namespace {

@@ -8,7 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "core/material.hpp"
-#include "solver/wg_malt.hpp"
+#include "closedform/wg_malt.hpp"
 
 namespace granpen::app {
 

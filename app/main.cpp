@@ -1,29 +1,19 @@
-// The `granpen` command line: parse, run the chosen subcommand, report errors in one line.
-#include <algorithm>
+// The `granpen` executable. The finite-element subcommand lives in its own program, granpen-fem
+// (app/fem/), so that granpen itself loads neither PETSc nor MPI: `granpen fem ...` executes
+// granpen-fem from granpen's own folder with the same arguments (same pid and environment, so
+// `mpirun -np 2 granpen fem ...` works as before).
+#include <cerrno>
 #include <cstdlib>
-#include <exception>
-#include <filesystem>
+#include <cstring>
 #include <iostream>
-#include <map>
+#include <string>
+#include <string_view>
 
+#include "app/cli.hpp"
 #include "app/command.hpp"
-#include "core/error.hpp"
-#include "core/version.hpp"
+#include "app/fem_program.hpp"
 
 #include <unistd.h>
-
-namespace granpen::app {
-
-std::vector<RegisteredCommand>& command_registry() {
-  static std::vector<RegisteredCommand> registry;
-  return registry;
-}
-
-Registration::Registration(std::string name, int order, Factory factory) {
-  command_registry().push_back({std::move(name), order, std::move(factory)});
-}
-
-}  // namespace granpen::app
 
 namespace {
 
@@ -31,8 +21,12 @@ namespace {
 // compete for the cores, and a 2-thread DEM run then falls far below 1-thread speed (measured in
 // docs/performance.md); sleeping at barriers costs a few microseconds per DEM step on an idle
 // machine. libgomp reads OMP_WAIT_POLICY only when it is loaded, so unless the user chose a
-// policy granpen re-executes itself once with "passive". If the re-exec fails it simply goes on.
-void prefer_passive_openmp_wait(char** argv) {
+// policy granpen re-executes itself once with "passive", for the subcommands that run OpenMP
+// threads (dem, compare, run). If the re-exec fails it simply goes on.
+void prefer_passive_openmp_wait(int argc, char** argv) {
+  if (argc < 2) return;
+  const std::string_view sub = argv[1];
+  if (sub != "dem" && sub != "compare" && sub != "run") return;
   if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
   if (::setenv("OMP_WAIT_POLICY", "passive", 1) != 0) return;
   ::execv("/proc/self/exe", argv);
@@ -41,63 +35,14 @@ void prefer_passive_openmp_wait(char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  prefer_passive_openmp_wait(argv);
-  using namespace granpen::app;
-  CLI::App app{
-      "granpen: resistive force on a cone or punch pushed into a dry or wet granular layer.\n"
-      "Closed form (WG-MALT), slip-line fields and DEM, checked against each other.\n"
-      "Values are SI unless a unit suffix is given (28.6mm, 30deg, 2.1kPa).",
-      "granpen"};
-  app.set_version_flag("--version", std::string("granpen ") + granpen::kVersion);
-  app.require_subcommand(1);
-
-  auto& registry = command_registry();
-  std::sort(registry.begin(), registry.end(),
-            [](const auto& a, const auto& b) { return a.order < b.order; });
-  std::map<std::string, Runner> runners;
-  for (const auto& cmd : registry) runners[cmd.name] = cmd.factory(app);
-
-  std::string active = "granpen";
-  // Name the subcommand in error messages, also when the error comes from an option callback
-  // during parsing.
-  auto name_active = [&] {
-    for (auto* sub : app.get_subcommands()) active = "granpen " + sub->get_name();
-  };
-  try {
-    app.parse(argc, argv);
-    for (auto* sub : app.get_subcommands()) {
-      active = "granpen " + sub->get_name();
-      return runners.at(sub->get_name())();
-    }
-    return kExitInputError;
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    // CLI11's usage errors in granpen's form: one line, the prefix, exit 2.
-    name_active();
-    std::string msg = e.what();
-    for (char& ch : msg)
-      if (ch == '\n') ch = ' ';
-    std::cerr << active << ": error: " << msg << " (" << active << " --help lists the options)\n";
-    return kExitInputError;
-  } catch (const granpen::InputError& e) {
-    name_active();
-    std::cerr << active << ": error: " << e.what() << "\n";
-    return kExitInputError;
-  } catch (const granpen::FileError& e) {
-    name_active();
-    std::cerr << active << ": error: " << e.what() << "\n";
-    return kExitFileError;
-  } catch (const granpen::ComputeError& e) {
-    name_active();
-    std::cerr << active << ": error: " << e.what() << "\n";
-    return kExitComputeError;
-  } catch (const std::filesystem::filesystem_error& e) {
-    // A path the output layer did not foresee (a loop of links, ...): a file error naming it.
-    name_active();
-    std::cerr << active << ": error: '" << e.path1().string() << "': " << e.code().message() << "\n";
-    return kExitFileError;
-  } catch (const std::exception& e) {
-    std::cerr << active << ": internal error: " << e.what() << "\n";
-    return 1;
+  if (argc >= 2 && std::string_view(argv[1]) == "fem") {
+    const std::string program = granpen::app::fem_program_path();
+    ::execv(program.c_str(), argv);
+    std::cerr << "granpen fem: error: cannot run the finite-element program '" << program
+              << "': " << std::strerror(errno)
+              << " (it is built and installed beside granpen; rebuild or reinstall granpen)\n";
+    return granpen::app::kExitFileError;
   }
+  prefer_passive_openmp_wait(argc, argv);
+  return granpen::app::run_command_line(argc, argv);
 }

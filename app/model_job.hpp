@@ -8,7 +8,7 @@
 
 #include "core/material.hpp"
 #include "core/output.hpp"
-#include "solver/wg_malt.hpp"
+#include "closedform/wg_malt.hpp"
 
 namespace granpen::app {
 

@@ -5,8 +5,8 @@
 #include <benchmark/benchmark.h>
 
 #include "core/units.hpp"
-#include "solver/slipline.hpp"
-#include "solver/slipline_field.hpp"
+#include "slipline/slipline.hpp"
+#include "slipline/slipline_field.hpp"
 
 namespace sl = granpen::slipline;
 

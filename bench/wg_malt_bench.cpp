@@ -3,7 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "core/units.hpp"
-#include "solver/wg_malt.hpp"
+#include "closedform/wg_malt.hpp"
 
 namespace {
 

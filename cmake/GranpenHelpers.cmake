@@ -36,7 +36,7 @@ endfunction()
 include(GNUInstallDirs)
 set(GRANPEN_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/granpen)
 set(GRANPEN_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/granpen)
-# Headers are included with their folder ("solver/wg_malt.hpp"): the source tree and the
+# Headers are included with their folder ("closedform/wg_malt.hpp"): the source tree and the
 # generated headers in the build, include/granpen in the install.
 set(_granpen_include_dirs $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
@@ -83,10 +83,10 @@ function(granpen_install_library name)
 endfunction()
 
 # granpen_available_libraries(OUT): the granpen:: library targets defined so far, in dependency
-# order (tests and benchmarks link all of them).
+# order, except granpen::fem (PETSc and MPI), which a target that runs FE links itself.
 function(granpen_available_libraries out)
   set(libs)
-  foreach(lib core mesh solver dem compare)
+  foreach(lib core closedform mesh slipline dem compare)
     if(TARGET granpen::${lib})
       list(APPEND libs granpen::${lib})
     endif()

@@ -1,6 +1,7 @@
 # The installed CMake package: `find_package(granpen)` in another project gives the targets
-# granpen::core, granpen::mesh, granpen::solver, granpen::dem and granpen::compare (static
-# libraries, headers under include/granpen/ included as "solver/wg_malt.hpp"). The libraries and
+# granpen::core, granpen::closedform, granpen::mesh, granpen::slipline, granpen::fem,
+# granpen::dem and granpen::compare (static libraries, headers under include/granpen/ included as
+# "closedform/wg_malt.hpp"). The libraries and
 # headers are installed by granpen_install_library (cmake/GranpenHelpers.cmake); this file adds
 # the generated headers, the export set and granpenConfig.cmake / granpenConfigVersion.cmake.
 include(CMakePackageConfigHelpers)

@@ -14,9 +14,9 @@
 #include "core/version.hpp"
 #include "mesh/triangulation.hpp"
 #include "mesh/vtk_writer.hpp"
-#include "solver/slipline.hpp"
-#include "solver/slipline_field.hpp"
-#include "solver/wg_malt.hpp"
+#include "slipline/slipline.hpp"
+#include "slipline/slipline_field.hpp"
+#include "closedform/wg_malt.hpp"
 
 namespace granpen::compare {
 namespace {

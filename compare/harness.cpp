@@ -18,7 +18,7 @@
 #include "dem/case.hpp"
 #include "dem/layer.hpp"
 #include "dem/workflow.hpp"
-#include "solver/slipline.hpp"
+#include "slipline/slipline.hpp"
 
 namespace granpen::compare {
 namespace {

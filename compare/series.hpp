@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "solver/wg_malt.hpp"
+#include "closedform/wg_malt.hpp"
 
 namespace granpen::compare {
 

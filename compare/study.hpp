@@ -12,7 +12,7 @@
 #include "compare/series.hpp"
 #include "core/material.hpp"
 #include "core/schema.hpp"
-#include "solver/wg_malt.hpp"
+#include "closedform/wg_malt.hpp"
 
 #include "core/output.hpp"
 

@@ -11,7 +11,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "GRANPEN_FUZZ needs clang (libFuzzer): CC=clang CXX=clang++")
 endif()
 
-foreach(lib core mesh solver dem compare)
+foreach(lib core closedform mesh slipline dem compare)
   if(TARGET granpen_${lib})
     target_compile_options(granpen_${lib} PRIVATE -fsanitize=fuzzer-no-link)
   endif()

@@ -29,10 +29,10 @@
 #include "dem/layer.hpp"
 #include "dem/workflow.hpp"
 #include "mesh/triangulation.hpp"
-#include "solver/slipline.hpp"
-#include "solver/slipline_field.hpp"
-#include "solver/wg_malt.hpp"
-#include "solver/wg_malt_inverse.hpp"
+#include "slipline/slipline.hpp"
+#include "slipline/slipline_field.hpp"
+#include "closedform/wg_malt.hpp"
+#include "closedform/wg_malt_inverse.hpp"
 
 namespace py = pybind11;
 

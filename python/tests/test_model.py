@@ -1,5 +1,5 @@
 """granpen.model: the WG-MALT closed form from Python, against the CLI's C++ answer, the
-reference table of tests/solver/wg_malt_test.cpp and the paper's printed coefficients."""
+reference table of tests/closedform/wg_malt_test.cpp and the paper's printed coefficients."""
 import math
 
 import numpy as np
@@ -19,7 +19,7 @@ def test_kphi_at_30_deg_is_the_cli_value(granpen_cli, tmp_path):
     assert r["K_c"] == pytest.approx(cli["K_c"], rel=1e-12)
     assert r["f_theta"] == pytest.approx(cli["f_theta"], rel=1e-12)
     assert r["beta"] == pytest.approx(cli["beta_deg"] * DEG, rel=1e-12)
-    # The converged reconstruction (tests/solver/wg_malt_test.cpp, 7 digits) and the paper's
+    # The converged reconstruction (tests/closedform/wg_malt_test.cpp, 7 digits) and the paper's
     # printed K_c = 70.4 for ANGULAR (within 1 %).
     assert r["K_phi"] == pytest.approx(41.936972, rel=1e-6)
     assert r["K_c"] == pytest.approx(70.904916, rel=1e-6)

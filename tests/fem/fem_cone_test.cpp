@@ -1,4 +1,4 @@
-// The pre-embedded rigid cone of the finite-element cross-check (solver/fem_punch with
+// The pre-embedded rigid cone of the finite-element cross-check (fem/fem_punch with
 // mesh.cone_half_angle > 0): the cut-out mesh, the Coulomb wall law on the face, the limit
 // pressure against granpen's slip-line cone, and the stagnant zone under a blunt rough cone.
 // Coarse meshes (a few seconds each); the full table is bench/fem_validation.sh.
@@ -9,9 +9,9 @@
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
-#include "mesh/fem_mesh.hpp"
-#include "solver/fem_punch.hpp"
-#include "solver/slipline.hpp"
+#include "fem/fem_mesh.hpp"
+#include "fem/fem_punch.hpp"
+#include "slipline/slipline.hpp"
 
 namespace granpen::fem {
 namespace {

@@ -1,4 +1,4 @@
-// Collapse loads of rigid flat punches by the elasto-plastic finite elements (solver/fem_punch):
+// Collapse loads of rigid flat punches by the elasto-plastic finite elements (fem/fem_punch):
 // Prandtl's strip and Shield's smooth circle on a Tresca material, a frictional circle against
 // granpen's own slip-line solution; the initial geostatic state and the plateau criterion.
 #include <cmath>
@@ -8,8 +8,8 @@
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
-#include "solver/fem_punch.hpp"
-#include "solver/slipline.hpp"
+#include "fem/fem_punch.hpp"
+#include "slipline/slipline.hpp"
 
 namespace granpen::fem {
 namespace {

@@ -1,6 +1,6 @@
 // The installed C++ package: `cmake --install` into a scratch prefix, then a project outside
 // granpen (tests/install/consumer) finds it with find_package(granpen), builds against the
-// installed headers and libraries (granpen::solver) and prints the closed form's K_phi, K_c and
+// installed headers and libraries (granpen::closedform) and prints the closed form's K_phi, K_c and
 // f(Theta) at phi = 30 deg, which must be this build's values.
 #include <gtest/gtest.h>
 
@@ -16,7 +16,7 @@
 #include "core/atomic_file.hpp"
 #include "core/units.hpp"
 #include "core/version.hpp"
-#include "solver/wg_malt.hpp"
+#include "closedform/wg_malt.hpp"
 
 namespace granpen {
 namespace {
@@ -50,11 +50,12 @@ TEST(Install, ConsumerFindsThePackageAndPrintsTheLibrarysKphi) {
       shell(cmake + " --install " + quoted(GRANPEN_BINARY_DIR) + " --prefix " + quoted(prefix),
             dir / "install.log");
   ASSERT_EQ(install.exit_code, 0) << install.output;
-  for (const char* f : {"include/granpen/solver/wg_malt.hpp", "include/granpen/core/version.hpp",
+  for (const char* f : {"include/granpen/closedform/wg_malt.hpp", "include/granpen/core/version.hpp",
                         "include/granpen/dem/workflow.hpp", "lib/cmake/granpen/granpenConfig.cmake",
                         "lib/cmake/granpen/granpenConfigVersion.cmake",
-                        "lib/cmake/granpen/granpenTargets.cmake", "lib/libgranpen_solver.a",
-                        "lib/libgranpen_core.a"})
+                        "lib/cmake/granpen/granpenTargets.cmake", "lib/libgranpen_closedform.a",
+                        "lib/libgranpen_core.a", "lib/libgranpen_slipline.a",
+                        "lib/libgranpen_fem.a", "bin/granpen", "bin/granpen-fem"})
     EXPECT_TRUE(std::filesystem::exists(prefix / f)) << f << " not installed";
 
   // Only the scratch prefix may provide granpen (no package registry, no source tree).

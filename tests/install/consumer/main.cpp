@@ -4,7 +4,7 @@
 #include <numbers>
 
 #include "core/version.hpp"
-#include "solver/wg_malt.hpp"
+#include "closedform/wg_malt.hpp"
 
 int main() {
   const double phi = 30.0 * std::numbers::pi / 180.0;

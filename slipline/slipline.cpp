@@ -1,0 +1,747 @@
+#include "slipline/slipline.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/units.hpp"
+
+namespace granpen::slipline {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kHalfPi = std::numbers::pi / 2.0;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Largest friction angle accepted: 60 deg (beyond it the nets fold almost everywhere).
+constexpr double kMaxPhi = kPi / 3.0;
+// Predictor-corrector of the unit processes: stop when psi and X change by less than this,
+// or after kMaxCorrectorPasses passes (second order needs one corrector; the rest is polish).
+constexpr double kCorrectorTol = 1e-13;
+constexpr int kMaxCorrectorPasses = 6;
+// 1/r terms: chords whose mean radius is below this fraction of a are treated as on the axis,
+// where the numerator (dr -+ tan(mu) dz) vanishes with psi -> pi/2 and the term is zero.
+constexpr double kAxisGuard = 1e-12;
+// Free-surface extent: the last alpha-line must land on the axis to |r| <= kExtentTol * a.
+constexpr double kExtentTol = 1e-11;
+constexpr int kMaxExtentIterations = 200;
+constexpr int kMaxBracketSteps = 40;
+// Extent of a net finer than kCoarseN is first found on a net kCoarseFactor times coarser and
+// bracketed within +-kCoarseBracket of it (widened if needed).
+constexpr std::size_t kCoarseN = 32;
+constexpr std::size_t kCoarseFactor = 8;
+constexpr double kCoarseBracket = 0.02;
+// Cells with |signed area| below this fraction of a^2 / n^2 are degenerate (the fan at the edge).
+constexpr double kDegenerateArea = 1e-10;
+// Wall friction equal to phi within this (rad): the wall is a characteristic (fully rough).
+constexpr double kRoughTol = 1e-12;
+// Rough flat base (curved trapped zone): the fan angle psi_F at the edge is found so that the
+// last fan ray meets the axis with psi = pi/2, to within kFanPsiTol rad (bracketing, then at
+// most kMaxFanIterations regula falsi steps).
+constexpr double kFanPsiTol = 1e-10;
+constexpr int kMaxFanIterations = 60;
+constexpr double kFanPsiStep = 2.0 * kPi / 180.0;        // first bracket step, no coarse net
+constexpr double kFanPsiCoarseStep = 0.1 * kPi / 180.0;  // ... from a coarse net's psi_F
+// A net whose last fan ray misses psi = pi/2 on the axis by more than this is refused.
+constexpr double kFanPsiAccept = 1e-7;
+constexpr int kMaxFanScanSteps = 60;
+// Self-weight N_gamma of the rough strip: lambda = 0.4, 0.2, 0.1 (see self_weight_n_gamma).
+constexpr double kRoughStripLambda0 = 0.4;
+
+// Constants of the characteristic relations for one problem.
+struct Ctx {
+  double phi, sin_phi, cos_phi, tan_phi, mu, tan_mu, k, H, c, gamma, a;
+  double m;  // 0 plane strain, 1 axial symmetry
+  // Wall (intruder surface) through the edge O = (a, 0), direction towards the axis.
+  double wall_theta, wall_psi, wall_dr, wall_dz;
+  bool wall_on_ray;  // the wall is a straight last ray of the fan (stagnant zone, delta = phi)
+  // Rough flat base: the last fan ray is the curved boundary of the rigid trapped zone, a
+  // beta-line from the edge with both relations, meeting the axis at psi = pi/2 (section 3 of
+  // docs/theory/slip-line.md); its fan angle psi_F is an unknown of the net.
+  bool trapped;
+  bool fan_ends_net() const { return wall_on_ray || trapped; }
+};
+
+// Radius of Mohr's circle, s sin(phi) (phi > 0) or c (Tresca).
+double circle_radius(const Ctx& k, double X) {
+  return k.sin_phi > 0.0 ? std::exp(X * k.sin_phi) * k.sin_phi : k.c;
+}
+
+// Right-hand side G of dX -+ k dpsi = G along a chord (dr, dz) with mean radius rbar and mean
+// circle radius Rbar; sign = -1 for alpha, +1 for beta. Section 2 of docs/theory/slip-line.md:
+// along alpha  ds - 2 s tan(phi) dpsi = gamma (dz - tan(phi) dr) - m (s sin(phi)/r)(dr - tan(mu) dz),
+// divided by s sin(phi) (Tresca: by c). Sokolovskii (1965).
+double rhs(const Ctx& k, double sign, double dr, double dz, double rbar, double Rbar) {
+  double g = 0.0;
+  if (k.gamma > 0.0) g += k.gamma * (dz + sign * k.tan_phi * dr) / Rbar;
+  if (k.m > 0.0 && rbar > kAxisGuard * k.a) g -= k.m * (dr + sign * k.tan_mu * dz) / rbar;
+  return g;
+}
+
+// Interior point C from its alpha-parent A and beta-parent B (modified Euler).
+Node interior(const Ctx& k, const Node& A, const Node& B, Region region) {
+  Node C;
+  C.region = region;
+  C.psi = 0.5 * (A.psi + B.psi);
+  C.X = 0.5 * (A.X + B.X);
+  bool first = true;
+  for (int pass = 0; pass < kMaxCorrectorPasses; ++pass) {
+    const double ta = first ? A.psi - k.mu : 0.5 * (A.psi + C.psi) - k.mu;
+    const double tb = first ? B.psi + k.mu : 0.5 * (B.psi + C.psi) + k.mu;
+    const double ca = std::cos(ta), sa = std::sin(ta), cb = std::cos(tb), sb = std::sin(tb);
+    const double det = sa * cb - ca * sb;  // sin(ta - tb), about -sin(2 mu)
+    const double dr = B.r - A.r, dz = B.z - A.z;
+    const double la = (-dr * sb + dz * cb) / det;
+    C.r = A.r + la * ca;
+    C.z = A.z + la * sa;
+    const double RA = circle_radius(k, A.X), RB = circle_radius(k, B.X);
+    const double RC = first ? 0.5 * (RA + RB) : circle_radius(k, C.X);
+    const double ga = rhs(k, -1.0, C.r - A.r, C.z - A.z, 0.5 * (A.r + C.r), 0.5 * (RA + RC));
+    const double gb = rhs(k, +1.0, C.r - B.r, C.z - B.z, 0.5 * (B.r + C.r), 0.5 * (RB + RC));
+    // X_C - k psi_C = X_A - k psi_A + G_a;  X_C + k psi_C = X_B + k psi_B + G_b.
+    const double u = A.X - k.k * A.psi + ga, v = B.X + k.k * B.psi + gb;
+    const double X = 0.5 * (u + v), psi = (v - u) / (2.0 * k.k);
+    const double change = std::abs(X - C.X) + std::abs(psi - C.psi);
+    C.X = X;
+    C.psi = psi;
+    if (!first && change < kCorrectorTol) break;
+    first = false;
+  }
+  return C;
+}
+
+// Point C on the wall (straight, through O, psi prescribed) reached by the alpha-line from A.
+Node on_wall(const Ctx& k, const Node& A, Region region) {
+  Node C;
+  C.region = region;
+  C.psi = k.wall_psi;
+  const double ta = 0.5 * (A.psi + C.psi) - k.mu;
+  const double ca = std::cos(ta), sa = std::sin(ta);
+  // A + la (ca, sa) = O + lw (wall_dr, wall_dz)
+  const double det = -ca * k.wall_dz + sa * k.wall_dr;
+  const double dr = k.a - A.r, dz = -A.z;
+  const double la = (-dr * k.wall_dz + dz * k.wall_dr) / det;
+  C.r = A.r + la * ca;
+  C.z = A.z + la * sa;
+  const double RA = circle_radius(k, A.X);
+  C.X = A.X + k.k * (C.psi - A.psi);
+  for (int pass = 0; pass < kMaxCorrectorPasses; ++pass) {
+    const double RC = circle_radius(k, C.X);
+    const double X = A.X + k.k * (C.psi - A.psi) +
+                     rhs(k, -1.0, C.r - A.r, C.z - A.z, 0.5 * (A.r + C.r), 0.5 * (RA + RC));
+    const double change = std::abs(X - C.X);
+    C.X = X;
+    if (change < kCorrectorTol) break;
+  }
+  return C;
+}
+
+Ctx make_ctx(const Problem& p) {
+  Ctx k{};
+  k.phi = p.phi;
+  k.sin_phi = std::sin(p.phi);
+  k.cos_phi = std::cos(p.phi);
+  k.tan_phi = std::tan(p.phi);
+  k.mu = kPi / 4.0 - p.phi / 2.0;
+  k.tan_mu = std::tan(k.mu);
+  k.k = 2.0 / k.cos_phi;
+  k.H = p.phi > 0.0 ? p.cohesion / k.tan_phi : 0.0;
+  k.c = p.cohesion;
+  k.gamma = p.unit_weight;
+  k.a = p.radius;
+  k.m = (p.geometry == Geometry::kStrip || !p.axisymmetric_terms) ? 0.0 : 1.0;
+  const double beta = k.mu;  // stagnant-zone half-angle, Eq. (8) of Iikawa & Katsuragi (2024)
+  if (p.geometry == Geometry::kCone && p.half_angle <= beta) {
+    // Cone face with wall friction delta: sigma_1 at omega from the wall normal (angle Theta),
+    // 2 omega = Delta + delta, sin(Delta) = sin(delta)/sin(phi); delta = phi makes it a
+    // characteristic. Sokolovskii (1965), ch. 2.
+    const double delta = std::atan(p.wall_friction);
+    k.wall_theta = p.half_angle;
+    double omega = 0.0;
+    if (delta > 0.0) {
+      const double ratio = std::min(1.0, std::sin(delta) / k.sin_phi);
+      omega = 0.5 * (std::asin(ratio) + delta);
+    }
+    k.wall_psi = p.half_angle + omega;
+    k.wall_on_ray = std::abs(delta - p.phi) < kRoughTol && delta > 0.0;
+  } else if (p.geometry == Geometry::kCone ||
+             (p.base == Base::kRough && p.geometry == Geometry::kCircle)) {
+    // Rigid cone of half-angle beta = mu whose face is a beta-line with psi = pi/2: the paper's
+    // stagnant zone (Fig. 12b), a given straight geometry (only the alpha-relation holds on it).
+    // The rough circle keeps this straight trapped cone as an approximation: the curved
+    // construction below does not close there (the axis repels, section 3 of slip-line.md).
+    k.wall_theta = beta;
+    k.wall_psi = kHalfPi;
+    k.wall_on_ray = true;
+  } else if (p.base == Base::kRough) {
+    // Rough flat strip: curved trapped zone. psi_F starts at pi/2 (exact for the weightless strip,
+    // where the boundary is Prandtl's straight wedge face of half-angle mu).
+    k.wall_theta = beta;
+    k.wall_psi = kHalfPi;
+    k.trapped = true;
+  } else {
+    k.wall_theta = kHalfPi;  // smooth flat base: sigma_1 vertical
+    k.wall_psi = kHalfPi;
+    k.wall_on_ray = false;
+  }
+  k.wall_dr = -std::sin(k.wall_theta);
+  k.wall_dz = std::cos(k.wall_theta);
+  return k;
+}
+
+// The net for one free-surface extent d. Node storage: passive X[k][i] (k <= i), fan Y[l][i],
+// active W[i][j] (j <= i); alpha-line i starts at surface point i.
+struct Builder {
+  const Problem& p;
+  const Ctx& k;
+  std::size_t N, M;
+  std::vector<Node> nodes;
+  std::vector<std::size_t> passive, fan, active;  // index tables
+  double fan_psi;  // psi of the last fan ray at the edge O
+
+  Builder(const Problem& prob, const Ctx& ctx)
+      : p(prob), k(ctx), N(prob.n), M(std::max<std::size_t>(4, prob.n)), fan_psi(ctx.wall_psi) {}
+
+  std::size_t& X(std::size_t kk, std::size_t i) { return passive[i * (N + 1) + kk]; }
+  std::size_t& Y(std::size_t l, std::size_t i) { return fan[l * (N + 1) + i]; }
+  std::size_t& W(std::size_t i, std::size_t j) { return active[i * (N + 1) + j]; }
+
+  std::size_t add(const Node& node) {
+    nodes.push_back(node);
+    return nodes.size() - 1;
+  }
+
+  double surface_X() const {
+    // sigma_z = q at psi = 0: s0 = (q + H)/(1 - sin phi); Tresca p0 = q + c.
+    if (k.sin_phi > 0.0) return std::log((p.surcharge + k.H) / (1.0 - k.sin_phi)) / k.sin_phi;
+    return (p.surcharge + k.c) / k.c;
+  }
+
+  // Builds everything; returns the signed radius where the last alpha-line lands on the wall.
+  double build(double d) {
+    nodes.clear();
+    passive.assign((N + 1) * (N + 1), 0);
+    fan.assign((M + 1) * (N + 1), 0);
+    active.assign(k.fan_ends_net() ? 0 : (N + 1) * (N + 1), 0);
+    const double X0 = surface_X();
+    for (std::size_t i = 0; i <= N; ++i) {
+      const double xi = std::pow(static_cast<double>(i) / static_cast<double>(N), p.grading);
+      X(i, i) = add({k.a + d * xi, 0.0, 0.0, X0, Region::kPassive});
+    }
+    for (std::size_t i = 1; i <= N; ++i)
+      for (std::size_t kk = i; kk-- > 0;)
+        X(kk, i) = add(interior(k, nodes[X(kk + 1, i)], nodes[X(kk, i - 1)], Region::kPassive));
+    // Centred fan at O: s = s0 exp(2 tan(phi) psi) exactly (dr = dz = 0 there).
+    for (std::size_t i = 0; i <= N; ++i) Y(0, i) = X(0, i);
+    for (std::size_t l = 1; l <= M; ++l) {
+      const double psi = fan_psi * static_cast<double>(l) / static_cast<double>(M);
+      Y(l, 0) = add({k.a, 0.0, psi, X0 + k.k * psi, Region::kFan});
+      const bool last_on_wall = k.wall_on_ray && l == M;
+      for (std::size_t i = 1; i <= N; ++i) {
+        if (last_on_wall)
+          Y(l, i) = add(on_wall(k, nodes[Y(l - 1, i)], Region::kFan));
+        else
+          Y(l, i) = add(interior(k, nodes[Y(l - 1, i)], nodes[Y(l, i - 1)], Region::kFan));
+      }
+    }
+    if (!k.fan_ends_net()) {
+      for (std::size_t i = 0; i <= N; ++i) W(i, 0) = Y(M, i);
+      for (std::size_t i = 1; i <= N; ++i) {
+        for (std::size_t j = 1; j < i; ++j)
+          W(i, j) = add(interior(k, nodes[W(i, j - 1)], nodes[W(i - 1, j)], Region::kActive));
+        W(i, i) = add(on_wall(k, nodes[W(i, i - 1)], Region::kActive));
+      }
+    }
+    // A node beyond the axis (other than the landing point being solved for) or a non-finite
+    // value means the extent overshoots: NaN, which the root finder treats as "too far".
+    const std::size_t last = wall_node(N);
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      const Node& node = nodes[i];
+      if (!std::isfinite(node.r) || !std::isfinite(node.X) || !std::isfinite(node.psi)) return kNaN;
+      if (i != last && node.r < -kExtentTol * k.a) return kNaN;
+    }
+    return nodes[last].r;
+  }
+
+  std::size_t wall_node(std::size_t i) { return k.fan_ends_net() ? Y(M, i) : W(i, i); }
+
+  std::vector<Cell> cells() {
+    std::vector<Cell> out;
+    auto quad = [&](std::size_t a0, std::size_t a1, std::size_t b1, std::size_t b0, Region reg) {
+      Cell c;
+      c.region = reg;
+      if (a0 == b0) {  // degenerate corner (the fan centre)
+        c.v[0] = a0; c.v[1] = a1; c.v[2] = b1; c.corners = 3;
+      } else {
+        c.v[0] = a0; c.v[1] = a1; c.v[2] = b1; c.v[3] = b0; c.corners = 4;
+      }
+      out.push_back(c);
+    };
+    // Passive: alpha-line i-1 and i, beta-lines k and k+1.
+    for (std::size_t i = 1; i <= N; ++i)
+      for (std::size_t kk = 0; kk < i; ++kk) {
+        if (kk + 1 <= i - 1)
+          quad(X(kk + 1, i - 1), X(kk, i - 1), X(kk, i), X(kk + 1, i), Region::kPassive);
+        else {
+          Cell c;
+          c.region = Region::kPassive;
+          c.v[0] = X(kk + 1, i); c.v[1] = X(kk, i - 1); c.v[2] = X(kk, i); c.corners = 3;
+          out.push_back(c);
+        }
+      }
+    for (std::size_t l = 0; l < M; ++l)
+      for (std::size_t i = 0; i < N; ++i)
+        quad(Y(l, i), Y(l + 1, i), Y(l + 1, i + 1), Y(l, i + 1), Region::kFan);
+    if (!k.fan_ends_net())
+      for (std::size_t i = 1; i <= N; ++i)
+        for (std::size_t j = 0; j < i; ++j) {
+          if (j + 1 <= i - 1)
+            quad(W(i - 1, j), W(i - 1, j + 1), W(i, j + 1), W(i, j), Region::kActive);
+          else {
+            Cell c;
+            c.region = Region::kActive;
+            c.v[0] = W(i - 1, j); c.v[1] = W(i, j + 1); c.v[2] = W(i, j); c.corners = 3;
+            out.push_back(c);
+          }
+        }
+    return out;
+  }
+};
+
+double signed_area(const std::vector<Node>& nodes, const Cell& c) {
+  double area = 0.0;
+  for (int q = 0; q < c.corners; ++q) {
+    const Node& u = nodes[c.v[q]];
+    const Node& w = nodes[c.v[(q + 1) % c.corners]];
+    area += u.r * w.z - w.r * u.z;
+  }
+  return 0.5 * area;
+}
+
+FoldReport detect_folds(const std::vector<Node>& nodes, const std::vector<Cell>& cells,
+                        double tiny) {
+  // The orientation of an unfolded net is the same in every cell; an inverted cell means two
+  // characteristics of one family have crossed.
+  std::size_t positive = 0, negative = 0;
+  std::vector<double> areas(cells.size());
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    areas[i] = signed_area(nodes, cells[i]);
+    if (areas[i] > tiny) ++positive;
+    if (areas[i] < -tiny) ++negative;
+  }
+  const double expected = positive >= negative ? 1.0 : -1.0;
+  FoldReport rep;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (areas[i] * expected >= -tiny) continue;
+    if (rep.inverted_cells++ == 0) {
+      const Cell& c = cells[i];
+      for (int q = 0; q < c.corners; ++q) {
+        rep.r += nodes[c.v[q]].r / c.corners;
+        rep.z += nodes[c.v[q]].z / c.corners;
+      }
+      rep.region = c.region;
+    }
+  }
+  rep.folded = rep.inverted_cells > 0;
+  return rep;
+}
+
+// Extent d at which the last alpha-line of the builder's net (at its current fan angle) lands
+// on the axis: bracketed around d0 (+-width, widened as needed), then Illinois regula falsi.
+// The builder's nodes are left at the returned d.
+double find_extent(Builder& b, double d0, double width, std::size_t& iterations,
+                   bool* landed = nullptr) {
+  const double a = b.k.a;
+  auto f = [&](double d) { return b.build(d); };
+  double lo = (1.0 - width) * d0, hi = (1.0 + width) * d0;
+  double flo = f(lo), fhi = f(hi);
+  iterations += 2;
+  for (int s = 0; s < kMaxBracketSteps && !(flo > 0.0); ++s, ++iterations) {
+    lo *= 0.75;
+    flo = f(lo);
+  }
+  for (int s = 0; s < kMaxBracketSteps && fhi > 0.0; ++s, ++iterations) {
+    hi *= 1.5;
+    fhi = f(hi);
+  }
+  if (!(flo > 0.0) || fhi > 0.0)
+    throw ComputeError("slip-line net: the free-surface extent could not be bracketed (the last "
+                       "alpha-line never lands on the axis)");
+  // Illinois regula falsi on [lo, hi]; plain bisection while f(hi) is not finite.
+  double d = lo, fd = flo;
+  int side = 0;
+  for (int it = 0; it < kMaxExtentIterations; ++it, ++iterations) {
+    d = std::isfinite(fhi) ? (lo * fhi - hi * flo) / (fhi - flo) : 0.5 * (lo + hi);
+    if (!(d > lo && d < hi)) d = 0.5 * (lo + hi);
+    fd = f(d);
+    if (std::isfinite(fd) && std::abs(fd) <= kExtentTol * a) break;
+    if (fd > 0.0) {
+      lo = d;
+      flo = fd;
+      if (side == +1) fhi *= 0.5;
+      side = +1;
+    } else {
+      hi = d;
+      fhi = fd;
+      if (side == -1) flo *= 0.5;
+      side = -1;
+    }
+    if (hi - lo <= kExtentTol * a) break;
+  }
+  if (!std::isfinite(fd) || std::abs(fd) > 1e3 * kExtentTol * a) {
+    fd = f(lo);
+    d = lo;
+  }
+  if (landed) *landed = std::isfinite(fd) && std::abs(fd) <= 1e3 * kExtentTol * a;
+  return d;
+}
+
+// The net of one problem: extent and (rough flat base) fan angle, nodes left in the builder.
+struct NetRoot {
+  double extent = 0.0;
+  double fan_psi = 0.0;
+  std::size_t iterations = 0;
+};
+
+NetRoot find_net(const Problem& problem, const Ctx& k, Builder& b) {
+  const double a = problem.radius;
+  // Initial guess: the extent (and fan angle) of a coarse net (they converge like the load,
+  // O(1/n^2)), or for a coarse net itself the planar Prandtl net reaching the axis, extent
+  // 2 rho1 cos(mu).
+  NetRoot root;
+  double d0 = 0.0, width = 0.0, psi0 = k.wall_psi;
+  if (problem.n > kCoarseN) {
+    Problem coarse = problem;
+    coarse.n = std::max<std::size_t>(kCoarseN, problem.n / kCoarseFactor);
+    Builder cb(coarse, k);
+    const NetRoot c = find_net(coarse, k, cb);
+    d0 = c.extent;
+    psi0 = c.fan_psi;
+    width = kCoarseBracket;
+  } else {
+    const bool straight = k.fan_ends_net();
+    const double ray = straight ? a / std::sin(k.mu) : a / (2.0 * std::sin(k.mu));
+    d0 = 2.0 * std::cos(k.mu) * ray * std::exp(k.wall_psi * k.tan_phi);
+    width = 0.5;
+  }
+  root.fan_psi = psi0;
+  if (!k.trapped) {
+    root.extent = find_extent(b, d0, width, root.iterations);
+    return root;
+  }
+  // Rough flat base: psi_F such that the last fan ray meets the axis at psi = pi/2. The axis
+  // repels: a ray leaving the edge too steeply (psi_F too small) bends down and never reaches
+  // it, one leaving too flat reaches it with psi > pi/2. So g(psi_F) = psi_end - pi/2 is
+  // "low" (< 0, or no landing) below the root and > 0 above it: bracket, then Illinois regula
+  // falsi (bisection while the low end has no landing).
+  struct Eval {
+    double x, g, d;
+    bool landed;
+  };
+  double d = d0;
+  auto eval = [&](double psi_f) {
+    b.fan_psi = psi_f;
+    Eval e{psi_f, 0.0, d, false};
+    try {
+      e.d = find_extent(b, d, kCoarseBracket, root.iterations, &e.landed);
+    } catch (const ComputeError&) {
+      e.landed = false;
+    }
+    if (e.landed) {
+      e.g = b.nodes[b.wall_node(b.N)].psi - kHalfPi;
+      d = e.d;
+    }
+    return e;
+  };
+  auto high = [](const Eval& e) { return e.landed && e.g > 0.0; };
+  const double psi_max = kPi - k.mu;  // the boundary must leave the edge below the base
+  Eval cur = eval(psi0);
+  if (cur.landed && std::abs(cur.g) <= kFanPsiTol) {
+    root.extent = cur.d;
+    root.fan_psi = psi0;
+    return root;
+  }
+  double step = problem.n > kCoarseN ? kFanPsiCoarseStep : kFanPsiStep;
+  Eval lo = cur, hi = cur;
+  // From a coarse net's psi_F the step doubles; without one the scan is linear (a doubling
+  // step overshoots the narrow window of landing rays at small lambda).
+  const double growth = problem.n > kCoarseN ? 2.0 : 1.0;
+  for (int s = 0; s < kMaxFanScanSteps; ++s, step *= growth) {
+    if (high(cur)) {
+      lo = eval(std::max(cur.x - step, 0.0));
+      if (!high(lo)) break;
+      cur = hi = lo;
+    } else {
+      hi = eval(std::min(cur.x + step, psi_max));
+      if (high(hi)) break;
+      if (hi.x >= psi_max) break;
+      cur = lo = hi;
+    }
+  }
+  if (high(lo) || !high(hi))
+    throw ComputeError("slip-line net (rough base): no fan angle at the edge makes the "
+                       "trapped-zone boundary meet the axis at psi = 90 deg below " +
+                       format_number(psi_max / kDegree) + " deg");
+  Eval mid = hi;
+  int side = 0;
+  for (int it = 0; it < kMaxFanIterations; ++it) {
+    double x = lo.landed ? (lo.x * hi.g - hi.x * lo.g) / (hi.g - lo.g) : 0.5 * (lo.x + hi.x);
+    if (!(x > lo.x && x < hi.x)) x = 0.5 * (lo.x + hi.x);
+    mid = eval(x);
+    if (mid.landed && std::abs(mid.g) <= kFanPsiTol) break;
+    if (high(mid)) {
+      hi = mid;
+      if (side == +1 && lo.landed) lo.g *= 0.5;
+      side = +1;
+    } else {
+      lo = mid;
+      if (side == -1) hi.g *= 0.5;
+      side = -1;
+    }
+    if (hi.x - lo.x <= kFanPsiTol) break;
+  }
+  if (!mid.landed || std::abs(mid.g) > kFanPsiAccept)
+    throw ComputeError("slip-line net (rough base): the trapped-zone boundary does not meet the "
+                       "axis at psi = 90 deg (fan angle not found)");
+  const double x1 = mid.x;
+  d = mid.d;
+  root.extent = d;
+  root.fan_psi = x1;
+  return root;
+}
+
+}  // namespace
+
+const char* region_name(Region region) {
+  switch (region) {
+    case Region::kPassive: return "passive";
+    case Region::kFan: return "fan";
+    case Region::kActive: return "active";
+  }
+  return "?";
+}
+
+std::string FoldReport::describe() const {
+  if (!folded) return "net not folded";
+  std::ostringstream out;
+  out << "the characteristic net folds: " << inverted_cells << " inverted cell(s), first in the "
+      << region_name(region) << " zone near r = " << format_number(r) << " m, z = "
+      << format_number(z) << " m";
+  return out.str();
+}
+
+void validate(const Problem& p) {
+  require_in_range("friction angle phi", p.phi, Range::closed_open(0.0, kMaxPhi), kDegree,
+                   "deg");
+  require_in_range("cohesion c", p.cohesion, Range::non_negative(), 1.0, "Pa");
+  require_in_range("surcharge q", p.surcharge, Range::non_negative(), 1.0, "Pa");
+  require_in_range("unit weight gamma", p.unit_weight, Range::non_negative(), 1.0, "N/m3");
+  require_in_range("radius a (strip: half-width b)", p.radius, Range::positive(), 1.0, "m");
+  require_in_range("refinement n", static_cast<double>(p.n), Range::closed(2.0, 20000.0));
+  require_in_range("grading", p.grading, Range::closed(1.0, 4.0));
+  if (p.phi == 0.0 && p.cohesion <= 0.0)
+    throw InputError("cohesion c = 0 Pa with friction angle phi = 0 deg: the material has no "
+                     "strength; give c > 0 or phi > 0");
+  if (p.surcharge + (p.phi > 0.0 ? p.cohesion / std::tan(p.phi) : p.cohesion) <= 0.0)
+    throw InputError("surcharge q = 0 and cohesion c = 0: the free surface carries no stress "
+                     "(s = 0); solve the self-weight problem by extrapolation in lambda "
+                     "(self_weight_n_gamma / `granpen field` with --unit-weight > 0)");
+  if (p.geometry == Geometry::kCone) {
+    if (p.base == Base::kRough)
+      throw InputError("--base rough applies to a flat strip or circle, not to a cone (give its "
+                       "wall friction instead)");
+    require_in_range("cone half-angle Theta", p.half_angle, Range::open(0.0, kHalfPi),
+                     kDegree, "deg");
+    require_in_range("wall friction tan(delta)", p.wall_friction, Range::non_negative());
+    const double delta = std::atan(p.wall_friction);
+    if (delta > p.phi + kRoughTol)
+      throw InputError("wall friction tan(delta) = " + format_number(p.wall_friction) +
+                       " gives delta = " + format_number(delta / kDegree) +
+                       " deg, more than the friction angle phi = " +
+                       format_number(p.phi / kDegree) + " deg: delta must be in [0, phi]");
+  } else {
+    if (p.half_angle != 0.0)
+      throw InputError("cone half-angle Theta given for a flat " +
+                       std::string(p.geometry == Geometry::kStrip ? "strip" : "circle") +
+                       ": use --geometry cone");
+    if (p.wall_friction != 0.0)
+      throw InputError("wall friction given for a flat base: use --base smooth|rough");
+  }
+}
+
+Stress stress_at(const Problem& problem, const Node& node) {
+  const double sin_phi = std::sin(problem.phi);
+  double p = 0.0, R = 0.0;
+  if (sin_phi > 0.0) {
+    const double s = std::exp(node.X * sin_phi);
+    p = s - problem.cohesion / std::tan(problem.phi);
+    R = s * sin_phi;
+  } else {
+    p = node.X * problem.cohesion;
+    R = problem.cohesion;
+  }
+  const double c2 = std::cos(2.0 * node.psi), s2 = std::sin(2.0 * node.psi);
+  return {p + R * c2, p - R * c2, p - R, R * s2, p};
+}
+
+Solution solve(const Problem& problem) {
+  validate(problem);
+  const Ctx k = make_ctx(problem);
+  Builder b(problem, k);
+  const double a = problem.radius;
+  const NetRoot root = find_net(problem, k, b);
+
+  Solution sol;
+  sol.problem = problem;
+  sol.extent = root.extent;
+  sol.extent_iterations = root.iterations;
+  sol.wall_half_angle = k.wall_theta;
+  sol.wall_psi = root.fan_psi;
+  sol.fan_angle = root.fan_psi;
+  sol.stagnant_zone = k.fan_ends_net();
+  sol.curved_trapped_zone = k.trapped;
+  sol.cells = b.cells();
+  const double n2 = static_cast<double>(problem.n * problem.n);
+  sol.fold = detect_folds(b.nodes, sol.cells, kDegenerateArea * a * a / n2);
+  for (std::size_t i = 0; i <= b.N; ++i) sol.surface_nodes.push_back(b.X(i, i));
+  for (std::size_t i = 0; i <= b.N; ++i) sol.wall_nodes.push_back(b.wall_node(i));
+  for (std::size_t kk = b.N + 1; kk-- > 0;) sol.outer_alpha.push_back(b.X(kk, b.N));
+  for (std::size_t l = 1; l <= b.M; ++l) sol.outer_alpha.push_back(b.Y(l, b.N));
+  if (!k.fan_ends_net())
+    for (std::size_t j = 1; j <= b.N; ++j) sol.outer_alpha.push_back(b.W(b.N, j));
+  sol.region_boundaries.resize(k.fan_ends_net() ? 1 : 2);
+  for (std::size_t i = 0; i <= b.N; ++i) sol.region_boundaries[0].push_back(b.X(0, i));
+  if (!k.fan_ends_net())
+    for (std::size_t i = 0; i <= b.N; ++i) sol.region_boundaries[1].push_back(b.Y(b.M, i));
+  sol.nodes = std::move(b.nodes);
+
+  // Load on the loaded surface (base, cone face, or rigid-zone boundary) traversed from the edge
+  // O to the axis: F = int (tau_rz dz - sigma_z dr) w(r), w = 2 pi r or 1 (the vertical
+  // equilibrium of the intruder, or of the rigid zone with it; outward normal (dz, -dr)/ds).
+  // On a straight wall this is int (sigma_z + tau_rz cot Theta_w) w |dr|.
+  const bool axi = problem.geometry != Geometry::kStrip;
+  const std::size_t nw = sol.wall_nodes.size();
+  std::vector<double> sz_w(nw), tz_w(nw);
+  for (std::size_t i = 0; i < nw; ++i) {
+    const Node& node = sol.nodes[sol.wall_nodes[i]];
+    const Stress st = stress_at(problem, node);
+    // Local half-angle of the surface: the wall's, or on the curved trapped boundary (a
+    // beta-line, direction psi + mu = pi/2 + Theta) the characteristic's own.
+    const double theta = k.trapped ? node.psi + k.mu - kHalfPi : k.wall_theta;
+    WallPoint w;
+    w.r = node.r;
+    w.z = node.z;
+    const double rel = 2.0 * (node.psi - theta);
+    const double radius_mohr = circle_radius(k, node.X);
+    w.sigma_n = st.p + radius_mohr * std::cos(rel);
+    w.tau = radius_mohr * std::sin(rel);
+    w.sigma_z = st.sigma_z;
+    w.tau_rz = st.tau_rz;
+    sol.wall.push_back(w);
+    const double weight = axi ? 2.0 * kPi * node.r : 1.0;
+    sz_w[i] = st.sigma_z * weight;
+    tz_w[i] = st.tau_rz * weight;
+  }
+  double F = 0.0;
+  for (std::size_t i = 1; i < nw; ++i) {
+    const double dr = sol.wall[i].r - sol.wall[i - 1].r, dz = sol.wall[i].z - sol.wall[i - 1].z;
+    F += 0.5 * ((tz_w[i] + tz_w[i - 1]) * dz - (sz_w[i] + sz_w[i - 1]) * dr);
+  }
+  if (!axi) F *= 2.0;  // both halves of the strip
+  // A rigid zone moving with the intruder carries its own weight: F = F_faces - W.
+  if (k.fan_ends_net() && problem.unit_weight > 0.0) {
+    double volume = 0.0;  // of the rigid zone above the loaded surface, below z = 0
+    if (k.trapped) {
+      // Polygon through the boundary nodes; per segment int r^m z dr exactly (Simpson).
+      for (std::size_t i = 1; i < nw; ++i) {
+        const WallPoint &u = sol.wall[i - 1], &v = sol.wall[i];
+        const double h = u.r - v.r, rm = 0.5 * (u.r + v.r), zm = 0.5 * (u.z + v.z);
+        volume += axi ? 2.0 * kPi * h * (u.r * u.z + 4.0 * rm * zm + v.r * v.z) / 6.0
+                      : h * 0.5 * (u.z + v.z);
+      }
+    } else {
+      const double h_zone = a / std::tan(k.wall_theta);
+      const double h_cone =
+          problem.geometry == Geometry::kCone ? a / std::tan(problem.half_angle) : 0.0;
+      volume = axi ? kPi * a * a * (h_zone - h_cone) / 3.0 : 0.5 * a * (h_zone - h_cone);
+    }
+    sol.rigid_zone_weight = problem.unit_weight * volume * (axi ? 1.0 : 2.0);
+    F -= sol.rigid_zone_weight;
+  }
+  sol.force = F;
+  sol.B = 2.0 * a;
+  sol.average_pressure = axi ? F / (kPi * a * a) : F / (2.0 * a);
+  return sol;
+}
+
+Convergence convergence(const Problem& problem) {
+  Convergence cv;
+  Problem p = problem;
+  for (int i = 0; i < 3; ++i) {
+    p.n = problem.n << i;
+    const Solution s = solve(p);
+    cv.n[i] = p.n;
+    cv.value[i] = s.average_pressure;
+    cv.folded = cv.folded || s.fold.folded;
+  }
+  const double d1 = cv.value[0] - cv.value[1], d2 = cv.value[1] - cv.value[2];
+  cv.observed_order = (d1 != 0.0 && d2 != 0.0) ? std::log2(std::abs(d1 / d2)) : kNaN;
+  const double order =
+      (std::isfinite(cv.observed_order) && cv.observed_order >= 0.5 && cv.observed_order <= 4.0)
+          ? cv.observed_order
+          : 2.0;
+  cv.richardson = cv.value[2] - d2 / (std::pow(2.0, order) - 1.0);
+  return cv;
+}
+
+BearingFactors bearing_factors(const Problem& problem, const Solution& solution,
+                               const Solution& weightless) {
+  BearingFactors f;
+  const double q = problem.surcharge;
+  const double qw = weightless.average_pressure;
+  if (problem.phi > 0.0) {
+    const double H = problem.cohesion / std::tan(problem.phi);
+    f.N_q = (qw + H) / (q + H);
+    f.N_c = (f.N_q - 1.0) / std::tan(problem.phi);
+  } else {
+    f.N_q = 1.0;
+    f.N_c = (qw - q) / problem.cohesion;
+  }
+  if (problem.unit_weight > 0.0) {
+    const double B = solution.B;
+    f.N_gamma = 2.0 * (solution.average_pressure - qw) / (problem.unit_weight * B);
+    const double H = problem.phi > 0.0 ? problem.cohesion / std::tan(problem.phi) : 0.0;
+    f.lambda = (q + H) / (problem.unit_weight * B);
+  }
+  return f;
+}
+
+SelfWeight self_weight_n_gamma(const Problem& problem, double lambda0) {
+  if (!(problem.unit_weight > 0.0))
+    throw InputError("self-weight N_gamma needs a unit weight gamma > 0");
+  if (problem.phi <= 0.0) throw InputError("self-weight N_gamma needs phi > 0 (Tresca: N_gamma = 0)");
+  SelfWeight sw;
+  // The rough strip's curved trapped zone exists only down to lambda ~ 0.08 at phi = 30 deg
+  // (below it the fan angle would exceed 180 deg - mu): it is extrapolated from larger lambda.
+  if (problem.base == Base::kRough && problem.geometry == Geometry::kStrip)
+    lambda0 = std::max(lambda0, kRoughStripLambda0);
+  Problem p = problem;
+  p.cohesion = 0.0;
+  p.grading = std::max(problem.grading, 2.0);
+  for (int i = 0; i < 3; ++i) {
+    sw.lambda[i] = lambda0 / std::pow(2.0, i);
+    p.surcharge = sw.lambda[i] * p.unit_weight * 2.0 * p.radius;
+    Problem w = p;
+    w.unit_weight = 0.0;
+    const Solution s = solve(p), sw0 = solve(w);
+    sw.N_gamma[i] = 2.0 * (s.average_pressure - sw0.average_pressure) / (p.unit_weight * s.B);
+    sw.folded = sw.folded || s.fold.folded;
+  }
+  // Quadratic (Lagrange) extrapolation to lambda = 0 through lambda0, lambda0/2, lambda0/4.
+  sw.extrapolated = sw.N_gamma[0] / 3.0 - 2.0 * sw.N_gamma[1] + 8.0 * sw.N_gamma[2] / 3.0;
+  return sw;
+}
+
+}  // namespace granpen::slipline
