@@ -1,4 +1,6 @@
 #include "compare/report.hpp"
+#include "compare/report_table.hpp"
+#include "compare/gnuplot_plot.hpp"
 #include "compare/verdict.hpp"
 
 #include <algorithm>
@@ -57,27 +59,6 @@ nlohmann::json fit_json(const std::optional<PowerLawFit>& f) {
           {"ln_prefactor_se", f->ln_prefactor_se}, {"r_squared", f->r_squared}, {"points", f->points}};
 }
 
-std::string html_escape(const std::string& s) {
-  std::string o;
-  for (char ch : s) {
-    switch (ch) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += ch;
-    }
-  }
-  return o;
-}
-
-// Quotes a path for the shell (single quotes, embedded quotes escaped).
-std::string shell_quote(const std::string& s) {
-  std::string o = "'";
-  for (char ch : s) o += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return o + "'";
-}
-
 // Wall time of all DEM runs of the study, reused ones included (their stamps keep the cost).
 double dem_seconds(const StudyResult& r) {
   double s = 0.0;
@@ -108,50 +89,6 @@ const RunResult* run_with(const CaseResult& c, double C) {
     if (r.cohesion == C) return &r;
   return nullptr;
 }
-
-// A gnuplot script that writes one SVG; data inline as datablocks so the script alone
-// reproduces the plot.
-class Plot {
- public:
-  Plot(std::string file, std::string title, std::string xlabel, std::string ylabel, bool logx,
-       bool logy)
-      : file_(std::move(file)) {
-    head_ << "set title \"" << title << "\"\nset xlabel \"" << xlabel << "\"\nset ylabel \""
-          << ylabel << "\"\nset grid\nset key outside right top\n";
-    if (logx) head_ << "set logscale x\nset format x '10^{%L}'\n";
-    if (logy) head_ << "set logscale y\nset format y '10^{%L}'\n";
-  }
-  // Adds a datablock of columns and a plot clause using it.
-  void add(const std::vector<std::vector<double>>& cols, const std::string& clause) {
-    const std::string name = "$d" + std::to_string(blocks_++);
-    data_ << name << " << EOD\n";
-    const std::size_t rows = cols.empty() ? 0 : cols.front().size();
-    for (std::size_t i = 0; i < rows; ++i) {
-      for (std::size_t j = 0; j < cols.size(); ++j) data_ << (j ? " " : "") << num(cols[j][i], 9);
-      data_ << "\n";
-    }
-    data_ << "EOD\n";
-    if (rows == 0) return;  // nothing to draw
-    clauses_.push_back(name + " " + clause);
-  }
-  void set(const std::string& line) { head_ << line << "\n"; }
-  [[nodiscard]] bool empty() const { return clauses_.empty(); }
-  // The gnuplot script drawing into `output` (the file of the plot, or a temporary for it).
-  [[nodiscard]] std::string script(const std::string& output) const {
-    std::string s = "set encoding utf8\nset terminal svg size 640,440 enhanced font 'sans,11' "
-                    "background rgb 'white'\nset output '" + output + "'\n" +
-                    head_.str() + data_.str() + "plot ";
-    for (std::size_t i = 0; i < clauses_.size(); ++i) s += (i ? ", \\\n     " : "") + clauses_[i];
-    return s + "\n";
-  }
-  [[nodiscard]] const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
-  std::ostringstream head_, data_;
-  std::vector<std::string> clauses_;
-  int blocks_ = 0;
-};
 
 std::vector<double> model_depths(const Series& s) {
   std::vector<double> z;
@@ -286,36 +223,16 @@ Plot ratio_plot_fig9(const StudyResult& r, const std::string& mat, const std::fi
 
 // Draws `p` into a temporary that `outputs` renames to the plot's file at commit; returns the
 // SVG. The script kept beside it (plots/*.gp) draws into the final name.
-std::string render(const Plot& p, const std::filesystem::path& dir, const ReportOptions& opt,
-                   ReportFiles& files, OutputSet& outputs) {
-  const std::filesystem::path svg(p.file());
-  const auto script = dir / (svg.stem().string() + ".gp");
-  outputs.write(script, p.script(svg.string()));
-  const auto drawn = outputs.reserve(svg);
-  const auto run_script = outputs.scratch(script);
-  write_file_atomic(run_script, p.script(drawn.string()));
-  const auto log = outputs.scratch(dir / (svg.stem().string() + ".log"));
-  const std::string cmd = shell_quote(opt.gnuplot) + " " + shell_quote(run_script.string()) + " > " +
-                          shell_quote(log.string()) + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  std::error_code ec;
-  if (rc != 0 || std::filesystem::file_size(drawn, ec) == 0 || ec) {
-    std::string msg;
-    try { msg = read_text_file(log); } catch (const FileError&) {}
-    throw ComputeError("gnuplot failed on " + script.string() + " (exit " + std::to_string(rc) +
-                       "): " + msg.substr(0, 400));
-  }
-  files.plots.push_back(svg);
-  return read_text_file(drawn);
-}
-
 std::string strip_xml_header(const std::string& svg) {
   const auto pos = svg.find("<svg");
   return pos == std::string::npos ? svg : svg.substr(pos);
 }
 
-std::string case_rows_md(const CaseResult& c) {
-  std::ostringstream o;
+// One case's runs: the reference at the end of its stroke beside the closed form and the net,
+// the ratios and the exponents.
+ReportTable case_table(const CaseResult& c) {
+  ReportTable t({"C [Pa]", "rows", "z_end [mm]", "F_ref(z_end) [N]", "Eq. 11 [N]", "slip line [N]",
+                 "D_MALT", "D_TS", "D_LB", "D_LB (slip line)", "n of F", "n of F_C", "DEM cost"});
   for (const auto& run : c.runs) {
     const bool dry = run.cohesion == 0.0;
     const double zend = run.force.depth.empty() ? NAN : run.force.depth.back();
@@ -328,78 +245,71 @@ std::string case_rows_md(const CaseResult& c) {
       k.K_c = c.slipline->K_c;
       sl = dry_force_eq10(k, zend) + cohesive_force(k, run.cohesion, zend);
     }
-    o << "| " << num(run.cohesion) << " | " << run.force.size() << " | " << num(zend * 1e3) << " | "
-      << num(fend) << " | " << num(model) << " | " << num(sl) << " | "
-      << (dry ? pm(c.d_malt) : "–") << " | " << (dry ? pm(c.d_ts) : "–") << " | "
-      << (dry ? "–" : pm(run.d_lb)) << " | " << (dry ? "–" : pm(run.d_lb_slipline)) << " | "
-      << fit_text(run.fit) << " | " << (dry ? "–" : fit_text(run.fit_f_c)) << " | "
-      << (run.wall_seconds > 0 ? num(run.wall_seconds, 3) + " s" : "–")
-      << (run.reused ? " (reused)" : "") << " |\n";
+    t.add_row({num(run.cohesion), std::to_string(run.force.size()), num(zend * 1e3), num(fend),
+               num(model), num(sl), dry ? pm(c.d_malt) : "–", dry ? pm(c.d_ts) : "–",
+               dry ? "–" : pm(run.d_lb), dry ? "–" : pm(run.d_lb_slipline), fit_text(run.fit),
+               dry ? "–" : fit_text(run.fit_f_c),
+               (run.wall_seconds > 0 ? num(run.wall_seconds, 3) + " s" : "–") +
+                   (run.reused ? " (reused)" : "")});
   }
-  return o.str();
+  return t;
 }
 
-const char* kCaseHeader =
-    "| C [Pa] | rows | z_end [mm] | F_ref(z_end) [N] | Eq. 11 [N] | slip line [N] | D_MALT | "
-    "D_TS | D_LB | D_LB (slip line) | n of F | n of F_C | DEM cost |\n"
-    "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+std::string net_note(const std::optional<SliplineCoefficients>& net, const std::string& error) {
+  if (!net) return error;
+  return net->note.empty() ? "n = " + std::to_string(net->n) : net->note;
+}
 
-std::string coefficient_rows_md(const StudyResult& r) {
-  std::ostringstream o;
-  o << "| case | material | phi [deg] | psi | Theta [deg] | R [mm] | beta [deg] | f(Theta) | K_phi "
-       "closed | K_phi slip line | K_c closed | K_c slip line | slip-line note | mu_og | K_phi slip "
-       "line (mu_og) | K_c slip line (mu_og) | note (mu_og) |\n"
-       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& c : r.cases) {
-    o << "| " << c.spec.name << " | " << c.spec.material.name << " | "
-      << num(deg(c.spec.material.friction_angle)) << " | " << num(c.closed.layer.packing_fraction)
-      << " | " << num(deg(c.spec.cone.half_angle)) << " | " << num(c.spec.cone.radius * 1e3)
-      << " | " << num(deg(wgmalt::stagnant_half_angle(c.spec.material.friction_angle))) << " | "
-      << num(c.closed.f_theta) << " | " << num(c.closed.K_phi) << " | "
-      << (c.slipline ? num(c.slipline->K_phi) : "–") << " | " << num(c.closed.K_c) << " | "
-      << (c.slipline ? num(c.slipline->K_c) : "–") << " | "
-      << (c.slipline ? (c.slipline->note.empty() ? "n = " + std::to_string(c.slipline->n) : c.slipline->note)
-                     : c.slipline_error)
-      << " | " << num(c.rough_wall_friction) << " | "
-      << (c.slipline_rough ? num(c.slipline_rough->K_phi) : "–") << " | "
-      << (c.slipline_rough ? num(c.slipline_rough->K_c) : "–") << " | "
-      << (c.slipline_rough ? (c.slipline_rough->note.empty() ? "n = " + std::to_string(c.slipline_rough->n)
-                                                               : c.slipline_rough->note)
-                           : c.slipline_rough_error)
-      << " |\n";
-  }
-  return o.str();
+std::string optional_num(const std::optional<SliplineCoefficients>& net, double SliplineCoefficients::*k,
+                         int digits = 4) {
+  return net ? num((*net).*k, digits) : std::string("–");
+}
+
+ReportTable coefficient_table(const StudyResult& r) {
+  ReportTable t({"case", "material", "phi [deg]", "psi", "Theta [deg]", "R [mm]", "beta [deg]",
+                 "f(Theta)", "K_phi closed", "K_phi slip line", "K_c closed", "K_c slip line",
+                 "slip-line note", "mu_og", "K_phi slip line (mu_og)", "K_c slip line (mu_og)",
+                 "note (mu_og)"});
+  for (const auto& c : r.cases)
+    t.add_row({c.spec.name, c.spec.material.name, num(deg(c.spec.material.friction_angle)),
+               num(c.closed.layer.packing_fraction), num(deg(c.spec.cone.half_angle)),
+               num(c.spec.cone.radius * 1e3),
+               num(deg(wgmalt::stagnant_half_angle(c.spec.material.friction_angle))),
+               num(c.closed.f_theta), num(c.closed.K_phi),
+               optional_num(c.slipline, &SliplineCoefficients::K_phi), num(c.closed.K_c),
+               optional_num(c.slipline, &SliplineCoefficients::K_c),
+               net_note(c.slipline, c.slipline_error), num(c.rough_wall_friction),
+               optional_num(c.slipline_rough, &SliplineCoefficients::K_phi),
+               optional_num(c.slipline_rough, &SliplineCoefficients::K_c),
+               net_note(c.slipline_rough, c.slipline_rough_error)});
+  return t;
 }
 
 // The conclusion table: one row per comparison, the first thing a report shows.
-std::string verdict_rows_md(const std::vector<Verdict>& v) {
-  std::ostringstream o;
-  o << "| case | comparison | measured | tolerance | verdict | why |\n|---|---|---|---|---|---|\n";
-  for (const auto& x : v) {
-    o << "| " << x.case_name << " | " << x.comparison << " (" << x.quantity << ") | "
-      << (x.computed ? num(x.value) + " +- " + num(x.spread) : std::string("not computed")) << " | "
-      << x.tolerance << " | " << outcome_name(x.outcome) << " | " << x.reason << " |\n";
-  }
-  return o.str();
+ReportTable verdict_table(const std::vector<Verdict>& v) {
+  ReportTable t({"case", "comparison", "measured", "tolerance", "verdict", "why"});
+  for (const auto& x : v)
+    t.add_row({x.case_name, x.comparison + " (" + x.quantity + ")",
+               x.computed ? num(x.value) + " +- " + num(x.spread) : std::string("not computed"),
+               x.tolerance, std::string(outcome_name(x.outcome)), x.reason});
+  return t;
 }
 
 // The layers of a case packed with several seeds: each quantity on each layer, then the mean and
 // the spread between layers that the verdict uses.
-std::string layer_rows_md(const CaseResult& c, const std::vector<Verdict>& v) {
-  if (c.other_layers.empty()) return {};
-  std::ostringstream o;
-  o << "| quantity |";
-  for (auto seed : c.seeds) o << " seed " << seed << " |";
-  o << " mean +- sd between layers |\n|---|";
-  for (std::size_t i = 0; i < c.seeds.size(); ++i) o << "---|";
-  o << "---|\n";
+ReportTable layer_table(const CaseResult& c, const std::vector<Verdict>& v) {
+  std::vector<std::string> header{"quantity"};
+  for (auto seed : c.seeds) header.push_back("seed " + std::to_string(seed));
+  header.push_back("mean +- sd between layers");
+  ReportTable t(std::move(header));
   for (const auto& x : v) {
     if (x.case_name != c.spec.name || x.per_layer.empty()) continue;
-    o << "| " << x.quantity << (x.cohesion > 0 ? " (C = " + num(x.cohesion) + " Pa)" : "") << " |";
-    for (double y : x.per_layer) o << " " << (std::isfinite(y) ? num(y) : std::string("-")) << " |";
-    o << " " << (x.computed ? num(x.value) + " +- " + num(x.spread) : std::string("-")) << " |\n";
+    std::vector<std::string> row{x.quantity + (x.cohesion > 0 ? " (C = " + num(x.cohesion) + " Pa)" : "")};
+    for (double y : x.per_layer) row.push_back(std::isfinite(y) ? num(y) : std::string("-"));
+    row.push_back(x.computed ? num(x.value) + " +- " + num(x.spread) : std::string("-"));
+    t.add_row(std::move(row));
   }
-  return o.str();
+  return t;
 }
 
 std::string verdict_intro(const StudyResult& r, const std::vector<Verdict>& v) {
@@ -411,31 +321,6 @@ std::string verdict_intro(const StudyResult& r, const std::vector<Verdict>& v) {
          "standard error). A reference whose cone radius is fewer than " + num(p.min_scale) +
          " grain diameters is not a continuum: its comparisons are inconclusive. The spread is "
          "that of one packed layer along its series, not a spread between layers.";
-}
-
-// Minimal Markdown table -> HTML table (the report's tables come from the same text).
-std::string md_table_to_html(const std::string& md) {
-  std::istringstream in(md);
-  std::string line, out = "<table>\n";
-  bool header = true;
-  while (std::getline(in, line)) {
-    if (line.rfind("|---", 0) == 0) continue;
-    std::vector<std::string> cells;
-    std::size_t pos = 1;
-    while (pos < line.size()) {
-      const auto next = line.find('|', pos);
-      if (next == std::string::npos) break;
-      std::string cell = line.substr(pos, next - pos);
-      const auto a = cell.find_first_not_of(' '), b = cell.find_last_not_of(' ');
-      cells.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
-      pos = next + 1;
-    }
-    out += "<tr>";
-    for (const auto& c : cells) out += (header ? "<th>" : "<td>") + html_escape(c) + (header ? "</th>" : "</td>");
-    out += "</tr>\n";
-    header = false;
-  }
-  return out + "</table>\n";
 }
 
 }  // namespace
@@ -537,8 +422,8 @@ std::string markdown_summary(const StudyResult& r) {
     << " s; DEM cost of all runs (reused included) " << num(dem_seconds(r), 4) << " s; DEM runs "
     << r.dem_runs << " (reused " << r.dem_reused << "), layers packed " << r.layers_packed
     << " (reused " << r.layers_reused << ").\n\n## Conclusion\n\n" << verdict_intro(r, verdicts)
-    << "\n\n" << verdict_rows_md(verdicts) << "\n## Coefficients\n\n"
-    << coefficient_rows_md(r)
+    << "\n\n" << to_markdown(verdict_table(verdicts)) << "\n## Coefficients\n\n"
+    << to_markdown(coefficient_table(r))
     << "\nK_phi closed form: Eq. (1) with the reconstructed A(eta, phi) (docs/theory/wg-malt.md); "
        "slip line: N_q of the weightless axisymmetric net of the cone (`granpen field`). The ratios "
        "D_MALT, D_TS, D_LB use the closed-form coefficients; D_LB (slip line) uses the net's K_c. "
@@ -548,14 +433,14 @@ std::string markdown_summary(const StudyResult& r) {
   for (const auto& c : r.cases) {
     o << "\n## " << c.spec.name << ": " << c.spec.material.name << ", Theta = "
       << num(deg(c.spec.cone.half_angle)) << " deg, R = " << num(c.spec.cone.radius * 1e3) << " mm\n\n"
-      << kCaseHeader << case_rows_md(c);
+      << to_markdown(case_table(c));
     for (const auto& run : c.runs)
       for (const auto& n : run.notes) o << "\n- C = " << num(run.cohesion) << " Pa: " << n;
     if (!c.slipline_error.empty()) o << "\n- slip line: " << c.slipline_error;
     o << "\n";
     if (!c.other_layers.empty())
       o << "\nThe table above is the layer of seed " << c.seeds.front() << "; each of the "
-        << c.seeds.size() << " independently packed layers:\n\n" << layer_rows_md(c, verdicts);
+        << c.seeds.size() << " independently packed layers:\n\n" << to_markdown(layer_table(c, verdicts));
   }
   o << "\n## Citations\n\n";
   for (auto k : report_citations(r)) o << "- " << citation(k).short_form << " [" << k << "]\n";
@@ -576,22 +461,24 @@ ReportFiles write_reports(const StudyResult& r, const std::filesystem::path& out
   outputs.folder(out_dir / "plots");
   ReportFiles files;
   // Data: one CSV per series, a results table, the coefficients, the JSON.
-  std::ostringstream res;
-  res << "case,material,half_angle_deg,radius_m,cohesion_Pa,rows,D_MALT_mean,D_MALT_sd,D_TS_mean,"
-         "D_TS_sd,D_LB_mean,D_LB_sd,D_LB_slipline_mean,n_F,n_F_se,n_F_C,n_F_C_se,dem_wall_s,origin\n";
-  auto o = [](const std::optional<MeanSd>& m, bool sd) { return m ? num(sd ? m->sd : m->mean, 8) : std::string(); };
+  ReportTable res({"case", "material", "half_angle_deg", "radius_m", "cohesion_Pa", "rows",
+                   "D_MALT_mean", "D_MALT_sd", "D_TS_mean", "D_TS_sd", "D_LB_mean", "D_LB_sd",
+                   "D_LB_slipline_mean", "n_F", "n_F_se", "n_F_C", "n_F_C_se", "dem_wall_s",
+                   "origin"});
+  const auto o = [](const std::optional<MeanSd>& m, bool sd) { return m ? num(sd ? m->sd : m->mean, 8) : std::string(); };
+  const auto exponent = [](const std::optional<PowerLawFit>& f, bool se) {
+    return f ? num(se ? f->exponent_se : f->exponent, 8) : std::string();
+  };
   for (const auto& c : r.cases) {
     for (const auto& run : c.runs) {
       const bool dry = run.cohesion == 0.0;
-      res << c.spec.name << "," << c.spec.material.name << "," << num(deg(c.spec.cone.half_angle), 8) << ","
-          << num(c.spec.cone.radius, 8) << "," << num(run.cohesion, 8) << "," << run.force.size() << ","
-          << (dry ? o(c.d_malt, false) : "") << "," << (dry ? o(c.d_malt, true) : "") << ","
-          << (dry ? o(c.d_ts, false) : "") << "," << (dry ? o(c.d_ts, true) : "") << ","
-          << o(run.d_lb, false) << "," << o(run.d_lb, true) << "," << o(run.d_lb_slipline, false) << ","
-          << (run.fit ? num(run.fit->exponent, 8) : "") << "," << (run.fit ? num(run.fit->exponent_se, 8) : "")
-          << "," << (run.fit_f_c ? num(run.fit_f_c->exponent, 8) : "") << ","
-          << (run.fit_f_c ? num(run.fit_f_c->exponent_se, 8) : "") << "," << num(run.wall_seconds, 6)
-          << ",\"" << run.origin << "\"\n";
+      res.add_row({c.spec.name, c.spec.material.name, num(deg(c.spec.cone.half_angle), 8),
+                   num(c.spec.cone.radius, 8), num(run.cohesion, 8), std::to_string(run.force.size()),
+                   dry ? o(c.d_malt, false) : "", dry ? o(c.d_malt, true) : "",
+                   dry ? o(c.d_ts, false) : "", dry ? o(c.d_ts, true) : "", o(run.d_lb, false),
+                   o(run.d_lb, true), o(run.d_lb_slipline, false), exponent(run.fit, false),
+                   exponent(run.fit, true), exponent(run.fit_f_c, false), exponent(run.fit_f_c, true),
+                   num(run.wall_seconds, 6), run.origin});
       Table t;
       t.names = {"depth_m", "F_N", "F_eq11_N"};
       t.columns = {run.force.depth, run.force.force,
@@ -609,37 +496,34 @@ ReportFiles write_reports(const StudyResult& r, const std::filesystem::path& out
     }
   }
   files.results_csv = out_dir / "results.csv";
-  outputs.write(files.results_csv, res.str());
-  std::ostringstream co;
-  co << "case,material,phi_deg,half_angle_deg,radius_m,f_theta,K_phi_closed,K_phi_slipline,K_c_closed,"
-        "K_c_slipline,mu_og,K_phi_slipline_mu_og,K_c_slipline_mu_og\n";
+  outputs.write(files.results_csv, to_csv(res));
+  ReportTable co({"case", "material", "phi_deg", "half_angle_deg", "radius_m", "f_theta",
+                  "K_phi_closed", "K_phi_slipline", "K_c_closed", "K_c_slipline", "mu_og",
+                  "K_phi_slipline_mu_og", "K_c_slipline_mu_og"});
+  const auto net = [](const std::optional<SliplineCoefficients>& n, double SliplineCoefficients::*k) {
+    return n ? num((*n).*k, 8) : std::string();
+  };
   for (const auto& c : r.cases)
-    co << c.spec.name << "," << c.spec.material.name << "," << num(deg(c.spec.material.friction_angle), 8)
-       << "," << num(deg(c.spec.cone.half_angle), 8) << "," << num(c.spec.cone.radius, 8) << ","
-       << num(c.closed.f_theta, 8) << "," << num(c.closed.K_phi, 8) << ","
-       << (c.slipline ? num(c.slipline->K_phi, 8) : "") << "," << num(c.closed.K_c, 8) << ","
-       << (c.slipline ? num(c.slipline->K_c, 8) : "") << "," << num(c.rough_wall_friction, 8) << ","
-       << (c.slipline_rough ? num(c.slipline_rough->K_phi, 8) : "") << ","
-       << (c.slipline_rough ? num(c.slipline_rough->K_c, 8) : "") << "\n";
+    co.add_row({c.spec.name, c.spec.material.name, num(deg(c.spec.material.friction_angle), 8),
+                num(deg(c.spec.cone.half_angle), 8), num(c.spec.cone.radius, 8),
+                num(c.closed.f_theta, 8), num(c.closed.K_phi, 8),
+                net(c.slipline, &SliplineCoefficients::K_phi), num(c.closed.K_c, 8),
+                net(c.slipline, &SliplineCoefficients::K_c), num(c.rough_wall_friction, 8),
+                net(c.slipline_rough, &SliplineCoefficients::K_phi),
+                net(c.slipline_rough, &SliplineCoefficients::K_c)});
   files.coefficients_csv = out_dir / "coefficients.csv";
-  outputs.write(files.coefficients_csv, co.str());
+  outputs.write(files.coefficients_csv, to_csv(co));
   files.json = out_dir / "study.json";
   outputs.write(files.json, study_json(r).dump(1) + "\n");
   const auto verdicts = study_verdicts(r);
-  std::ostringstream vc;
-  vc << "case,quantity,cohesion_Pa,value,spread,band_lo,band_hi,verdict,comparison,reason\n";
-  const auto quoted = [](const std::string& t) {
-    std::string q = "\"";
-    for (char ch : t) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-    return q + "\"";
-  };
+  ReportTable vc({"case", "quantity", "cohesion_Pa", "value", "spread", "band_lo", "band_hi",
+                  "verdict", "comparison", "reason"});
   for (const auto& v : verdicts)
-    vc << v.case_name << "," << quoted(v.quantity) << "," << num(v.cohesion, 8) << ","
-       << (v.computed ? num(v.value, 8) : "") << "," << (v.computed ? num(v.spread, 8) : "") << ","
-       << num(v.lo, 8) << "," << num(v.hi, 8) << "," << outcome_name(v.outcome) << ","
-       << quoted(v.comparison) << "," << quoted(v.reason) << "\n";
+    vc.add_row({v.case_name, v.quantity, num(v.cohesion, 8), v.computed ? num(v.value, 8) : "",
+                v.computed ? num(v.spread, 8) : "", num(v.lo, 8), num(v.hi, 8),
+                std::string(outcome_name(v.outcome)), v.comparison, v.reason});
   files.verdicts_csv = out_dir / "verdicts.csv";
-  outputs.write(files.verdicts_csv, vc.str());
+  outputs.write(files.verdicts_csv, to_csv(vc));
   const std::string md = markdown_summary(r);
   files.markdown = out_dir / "summary.md";
   outputs.write(files.markdown, md);
@@ -649,7 +533,7 @@ ReportFiles write_reports(const StudyResult& r, const std::filesystem::path& out
   std::vector<std::pair<std::string, std::string>> figures;  // caption, svg
   auto draw = [&](const Plot& p, const std::string& caption) {
     if (!opt.plots || p.empty()) return;
-    figures.emplace_back(caption, render(p, pdir, opt, files, outputs));
+    figures.emplace_back(caption, render_svg(p, pdir, opt.gnuplot, files.plots, outputs));
   };
   for (const auto& mat : materials(r))
     draw(force_plot(r, mat, 0.0, 0, pdir, "fig4_" + mat),
@@ -686,8 +570,8 @@ ReportFiles write_reports(const StudyResult& r, const std::filesystem::path& out
     << " s &middot; DEM runs " << r.dem_runs << " (reused " << r.dem_reused
     << ") &middot; ratios over the last " << num(100 * r.study.window_fraction) << " % of each series.</p>\n"
     << "<h2>Conclusion</h2>\n<p>" << html_escape(verdict_intro(r, verdicts)) << "</p>\n"
-    << md_table_to_html(verdict_rows_md(verdicts))
-    << "<h2>Coefficients</h2>\n" << md_table_to_html(coefficient_rows_md(r)) << "<h2>Figures</h2>\n";
+    << to_html(verdict_table(verdicts))
+    << "<h2>Coefficients</h2>\n" << to_html(coefficient_table(r)) << "<h2>Figures</h2>\n";
   if (!opt.plots) h << "<p>Plots were switched off for this report.</p>\n";
   for (const auto& [caption, svg] : figures)
     h << "<figure>" << strip_xml_header(svg) << "<figcaption>" << html_escape(caption)
@@ -696,12 +580,12 @@ ReportFiles write_reports(const StudyResult& r, const std::filesystem::path& out
   for (const auto& c : r.cases) {
     h << "<h3>" << html_escape(c.spec.name) << ": " << html_escape(c.spec.material.name)
       << ", &Theta; = " << num(deg(c.spec.cone.half_angle)) << "&deg;, R = " << num(c.spec.cone.radius * 1e3)
-      << " mm</h3>\n" << md_table_to_html(std::string(kCaseHeader) + case_rows_md(c));
+      << " mm</h3>\n" << to_html(case_table(c));
     for (const auto& run : c.runs)
       for (const auto& n : run.notes) h << "<p>C = " << num(run.cohesion) << " Pa: " << html_escape(n) << "</p>\n";
     if (!c.other_layers.empty())
       h << "<p>The table above is the layer of seed " << c.seeds.front() << "; each of the "
-        << c.seeds.size() << " independently packed layers:</p>\n" << md_table_to_html(layer_rows_md(c, verdicts));
+        << c.seeds.size() << " independently packed layers:</p>\n" << to_html(layer_table(c, verdicts));
   }
   h << "<h2>Inputs</h2>\n<pre>" << html_escape(r.study.source_text) << "</pre>\n<h2>Citations</h2>\n<ul>\n";
   for (auto k : report_citations(r)) h << "<li>" << html_escape(std::string(citation(k).short_form)) << " [" << k << "]</li>\n";
