@@ -47,6 +47,26 @@ struct Rng {
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
 };
 
+// `count` radii in the case's number ratio (cumulative rounding, so exactly `count`, the last
+// size taking the remainder), shuffled by Fisher-Yates with `rng`: the one size-mix sampler of
+// packing and pouring.
+std::vector<double> sample_radii(const ParticleSpec& ps, std::size_t count, Rng& rng) {
+  const double wsum = std::accumulate(ps.mix_ratio.begin(), ps.mix_ratio.end(), 0.0);
+  std::vector<double> radii;
+  radii.reserve(count);
+  double acc = 0.0;
+  for (std::size_t k = 0; k < ps.diameters.size(); ++k) {
+    acc += ps.mix_ratio[k] / wsum;
+    const auto upto = k + 1 == ps.diameters.size()
+                          ? count
+                          : std::min(count, static_cast<std::size_t>(std::llround(acc * static_cast<double>(count))));
+    while (radii.size() < upto) radii.push_back(0.5 * ps.diameters[k]);
+  }
+  for (std::size_t i = radii.size(); i > 1; --i)
+    std::swap(radii[i - 1], radii[static_cast<std::size_t>(rng.next() % i)]);
+  return radii;
+}
+
 class Reporter {
  public:
   Reporter(const RunControl& ctl, std::string phase, std::int64_t total, std::int64_t done0)
@@ -390,15 +410,8 @@ ContactModel packing_model(const DemCase& c) {
 
 Particles random_insertion(const DemCase& c, std::size_t count, double height, std::uint64_t seed) {
   const auto& ps = c.particles;
-  const double wsum = std::accumulate(ps.mix_ratio.begin(), ps.mix_ratio.end(), 0.0);
-  std::vector<double> radii;
-  for (std::size_t k = 0; k < ps.diameters.size(); ++k) {
-    const auto nk = static_cast<std::size_t>(std::llround(static_cast<double>(count) * ps.mix_ratio[k] / wsum));
-    radii.insert(radii.end(), nk, 0.5 * ps.diameters[k]);
-  }
   Rng rng{seed};
-  for (std::size_t i = radii.size(); i > 1; --i)  // Fisher-Yates
-    std::swap(radii[i - 1], radii[static_cast<std::size_t>(rng.next() % i)]);
+  const std::vector<double> radii = sample_radii(ps, count, rng);
   // Random sequential addition with rejection (the first version) needs ~1e4-1e5 tries per
   // grain near 0.3 solid fraction, close to its jamming limit (~0.38). Instead: a cubic grid
   // of sites of edge >= the largest diameter, `count` sites drawn at random without
@@ -576,90 +589,151 @@ Fingerprint repose_fingerprint(const DemCase& c) {
 
 }  // namespace
 
-ReposeResult repose(const DemCase& c, const RunControl& ctl, const ResumeOptions& opt) {
-  const auto t0 = Clock::now();
-  ReposeResult res;
-  const auto& ps = c.particles;
-  const auto& rp = c.repose;
-  const double dmax = ps.max_diameter();
-  const double disk_r = rp.disk_radius;
-  const double width = 2.0 * disk_r + 8.0 * dmax;  // grains on the disk never meet their images
-  const double cx = 0.5 * width, cy = 0.5 * width;
-  const double pour_r = std::min(rp.pour_radius, disk_r);
-  // Fixed column: pour_height/2 .. pour_height. Raised column (repose.drop_height): kDropColumn
-  // d_max tall, its bottom drop_height above the resting pile (set before every batch).
-  const bool raised = rp.drop_height.has_value();
-  const double z_top = raised ? kDropColumn * dmax : rp.pour_height;
-  const double z_lo = raised ? 0.0 : 0.5 * rp.pour_height;
-  if (pour_r < dmax)
-    throw InputError("repose.pour_radius " + format_number(pour_r * 1e3) +
-                     " mm is smaller than the largest diameter " + format_number(dmax * 1e3) + " mm");
-  if (z_top - z_lo < dmax)
-    throw InputError("repose.pour_height " + format_number(z_top * 1e3) + " mm leaves no room for a pouring column");
+namespace {
 
-  // Sites of the pouring column: a grid of edge d_max inside the cylinder, z in [z_lo, z_top]
-  // (relative to the column's bottom col_lo below).
+// The sand-pile test in named steps: its geometry, the pouring column's sites, the rough base,
+// the pour itself (batches, rest and fall-off checks, checkpoints) and the measurement.
+
+struct ReposeGeometry {
+  double dmax = 0.0;
+  double disk_r = 0.0;
+  double width = 0.0;   // periodic box edge: grains on the disk never meet their images
+  double cx = 0.0, cy = 0.0;
+  double pour_r = 0.0;
+  bool raised = false;  // repose.drop_height: the column follows the pile
+  double z_top = 0.0;   // top of the column (relative to its bottom when raised)
+  double z_lo = 0.0;    // bottom of a fixed column
+};
+
+// Fixed column: pour_height/2 .. pour_height. Raised column (repose.drop_height): kDropColumn
+// d_max tall, its bottom drop_height above the resting pile (set before every batch).
+ReposeGeometry repose_geometry(const DemCase& c) {
+  const auto& rp = c.repose;
+  ReposeGeometry g;
+  g.dmax = c.particles.max_diameter();
+  g.disk_r = rp.disk_radius;
+  g.width = 2.0 * g.disk_r + 8.0 * g.dmax;
+  g.cx = g.cy = 0.5 * g.width;
+  g.pour_r = std::min(rp.pour_radius, g.disk_r);
+  g.raised = rp.drop_height.has_value();
+  g.z_top = g.raised ? kDropColumn * g.dmax : rp.pour_height;
+  g.z_lo = g.raised ? 0.0 : 0.5 * rp.pour_height;
+  if (g.pour_r < g.dmax)
+    throw InputError("repose.pour_radius " + format_number(g.pour_r * 1e3) +
+                     " mm is smaller than the largest diameter " + format_number(g.dmax * 1e3) + " mm");
+  if (g.z_top - g.z_lo < g.dmax)
+    throw InputError("repose.pour_height " + format_number(g.z_top * 1e3) + " mm leaves no room for a pouring column");
+  return g;
+}
+
+// Sites of the pouring column: a grid of edge d_max inside the cylinder, z in [z_lo, z_top]
+// (relative to the column's bottom).
+std::vector<Vec3> column_sites(const ReposeGeometry& g) {
   std::vector<Vec3> sites;
-  const auto nxy = static_cast<std::ptrdiff_t>(std::floor(pour_r / dmax));
-  const auto nzs = static_cast<std::size_t>(std::floor((z_top - z_lo) / dmax));
+  const auto nxy = static_cast<std::ptrdiff_t>(std::floor(g.pour_r / g.dmax));
+  const auto nzs = static_cast<std::size_t>(std::floor((g.z_top - g.z_lo) / g.dmax));
   for (std::size_t iz = 0; iz < nzs; ++iz)
     for (std::ptrdiff_t iy = -nxy; iy < nxy; ++iy)
       for (std::ptrdiff_t ix = -nxy; ix < nxy; ++ix) {
-        const double sx = (static_cast<double>(ix) + 0.5) * dmax, sy = (static_cast<double>(iy) + 0.5) * dmax;
-        if (std::hypot(sx, sy) + 0.5 * dmax > pour_r) continue;
-        sites.push_back({cx + sx, cy + sy, (static_cast<double>(iz) + 0.5) * dmax});
+        const double sx = (static_cast<double>(ix) + 0.5) * g.dmax;
+        const double sy = (static_cast<double>(iy) + 0.5) * g.dmax;
+        if (std::hypot(sx, sy) + 0.5 * g.dmax > g.pour_r) continue;
+        sites.push_back({g.cx + sx, g.cy + sy, (static_cast<double>(iz) + 0.5) * g.dmax});
       }
   if (sites.empty()) throw InputError("repose: the pouring column holds no grain; raise repose.pour_radius");
-  // Sizes in the case's number ratio, shuffled (deterministic for the seed).
-  const auto count = static_cast<std::size_t>(rp.particles);
-  std::vector<double> radii;
-  {
-    const double wsum = std::accumulate(ps.mix_ratio.begin(), ps.mix_ratio.end(), 0.0);
-    double acc = 0.0;
-    for (std::size_t k = 0; k < ps.diameters.size(); ++k) {
-      acc += ps.mix_ratio[k] / wsum;
-      const auto upto = k + 1 == ps.diameters.size()
-                            ? count
-                            : static_cast<std::size_t>(std::llround(acc * static_cast<double>(count)));
-      while (radii.size() < upto) radii.push_back(0.5 * ps.diameters[k]);
-    }
-  }
-  Rng rng{c.pack.seed};
-  for (std::size_t i = radii.size(); i > 1; --i)
-    std::swap(radii[i - 1], radii[static_cast<std::size_t>(rng.next() % i)]);
-  // Half of the column's sites per batch, drawn at random: a loose, random pour.
-  const std::size_t batch = std::max<std::size_t>(1, sites.size() / 2);
+  return sites;
+}
 
-  SystemConfig cfg = system_config(c, ctl.threads);
-  cfg.width_x = cfg.width_y = width;
-  cfg.floor_radius = disk_r;
-  cfg.floor_cx = cx;
-  cfg.floor_cy = cy;
-  const ContactModel model = material_model(c);
-  System sys(cfg, model, Particles{});
-  // Rough base: one layer of fixed grains of the case's sizes glued on the disk (a smooth disk
-  // lets single spheres roll off); the pile height is measured from the top of this layer.
+double sphere_mass(double density, double r) { return density * 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+
+// Rough base: one layer of fixed grains of the case's sizes glued on the disk (a smooth disk
+// lets single spheres roll off), ids from first_id. Returns the mean top of the layer, from
+// which the pile height is measured.
+double glue_rough_base(System& sys, const ParticleSpec& ps, const ReposeGeometry& g,
+                       std::int64_t first_id, Rng& rng) {
+  Particles base;
   double base_top = 0.0;
-  {
-    Particles base;
-    const auto nb = static_cast<std::ptrdiff_t>(std::ceil(disk_r / dmax));
-    for (std::ptrdiff_t iy = -nb; iy < nb; ++iy)
-      for (std::ptrdiff_t ix = -nb; ix < nb; ++ix) {
-        const double sx = (static_cast<double>(ix) + 0.5) * dmax, sy = (static_cast<double>(iy) + 0.5) * dmax;
-        if (std::hypot(sx, sy) + 0.5 * dmax > disk_r) continue;
-        const double r = 0.5 * ps.diameters[static_cast<std::size_t>(rng.next() % ps.diameters.size())];
-        const double jitter = dmax - 2.0 * r;
-        base.add(static_cast<std::int64_t>(count + 1 + base.size()), r,
-                 ps.density * 4.0 / 3.0 * std::numbers::pi * r * r * r,
-                 {cx + sx + (rng.uniform() - 0.5) * jitter, cy + sy + (rng.uniform() - 0.5) * jitter, r});
-        base_top += 2.0 * r;
-      }
-    if (base.size() > 0) base_top /= static_cast<double>(base.size());
-    sys.add_particles(base, /*fixed=*/true);
+  const auto nb = static_cast<std::ptrdiff_t>(std::ceil(g.disk_r / g.dmax));
+  for (std::ptrdiff_t iy = -nb; iy < nb; ++iy)
+    for (std::ptrdiff_t ix = -nb; ix < nb; ++ix) {
+      const double sx = (static_cast<double>(ix) + 0.5) * g.dmax, sy = (static_cast<double>(iy) + 0.5) * g.dmax;
+      if (std::hypot(sx, sy) + 0.5 * g.dmax > g.disk_r) continue;
+      const double r = 0.5 * ps.diameters[static_cast<std::size_t>(rng.next() % ps.diameters.size())];
+      const double jitter = g.dmax - 2.0 * r;
+      const double x = g.cx + sx + (rng.uniform() - 0.5) * jitter;
+      const double y = g.cy + sy + (rng.uniform() - 0.5) * jitter;
+      base.add(first_id + static_cast<std::int64_t>(base.size()), r, sphere_mass(ps.density, r), {x, y, r});
+      base_top += 2.0 * r;
+    }
+  if (base.size() > 0) base_top /= static_cast<double>(base.size());
+  sys.add_particles(base, /*fixed=*/true);
+  return base_top;
+}
+
+// The pour: grains of `radii` (ids 1..count) dropped in batches of half the column's sites.
+// Its state (generator, counters, column bottom) is what a checkpoint keeps beside the system.
+class Pour {
+ public:
+  Pour(System& sys, const DemCase& c, const ReposeGeometry& g, std::vector<Vec3> sites,
+       std::vector<double> radii, double base_top, Rng rng)
+      : sys_(sys), c_(c), g_(g), sites_(std::move(sites)), radii_(std::move(radii)),
+        base_top_(base_top), rng_(rng),
+        batch_(std::max<std::size_t>(1, sites_.size() / 2)),
+        settled_speed_(kSettledFraction * std::sqrt(c.run.gravity * g.dmax)),
+        col_lo_(g.raised ? base_top + *c.repose.drop_height : g.z_lo) {}
+
+  [[nodiscard]] std::size_t poured() const { return next_; }
+  [[nodiscard]] std::size_t count() const { return radii_.size(); }
+  [[nodiscard]] bool all_poured() const { return next_ >= radii_.size(); }
+  [[nodiscard]] std::int64_t steps_since_batch() const { return since_batch_; }
+  void count_step() { ++since_batch_; }
+
+  // Drops the next batch at the column's current bottom.
+  void batch() {
+    std::vector<std::size_t> pick(sites_.size());
+    std::iota(pick.begin(), pick.end(), std::size_t{0});
+    const std::size_t k = std::min(batch_, radii_.size() - next_);
+    for (std::size_t q = 0; q < k; ++q)
+      std::swap(pick[q], pick[q + static_cast<std::size_t>(rng_.next() % (pick.size() - q))]);
+    Particles more;
+    for (std::size_t q = 0; q < k; ++q, ++next_) {
+      const double r = radii_[next_];
+      const Vec3& s0 = sites_[pick[q]];
+      const double jitter = g_.dmax - 2.0 * r;
+      const double x = s0.x + (rng_.uniform() - 0.5) * jitter;
+      const double y = s0.y + (rng_.uniform() - 0.5) * jitter;
+      const double z = col_lo_ + s0.z + (rng_.uniform() - 0.5) * jitter;
+      more.add(static_cast<std::int64_t>(next_) + 1, r, sphere_mass(c_.particles.density, r), {x, y, z});
+    }
+    sys_.add_particles(more);
+    since_batch_ = 0;
   }
-  const auto max_id = static_cast<std::int64_t>(count);
-  auto rms_poured = [&sys, max_id]() {
-    const auto& q = sys.particles();
+
+  // At a rest check with grains left: drops the next batch once every grain is below the
+  // column (moving the raised column to drop_height above the resting pile); throws if the pile
+  // has blocked the column for pack.max_time. Returns whether a batch was dropped.
+  bool batch_if_room(std::int64_t max_steps_waiting) {
+    const auto& p = sys_.particles();
+    double zmax = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < p.size(); ++i) zmax = std::max(zmax, p.z[i] + p.radius[i]);
+    const double lo = g_.raised ? resting_top() + *c_.repose.drop_height : g_.z_lo;
+    if (zmax < lo) {
+      col_lo_ = lo;
+      batch();
+      return true;
+    }
+    if (since_batch_ > max_steps_waiting)
+      throw ComputeError("repose: the pile reached the pouring column (top " + format_number(zmax * 1e3) +
+                         " mm above " + format_number(lo * 1e3) + " mm) for " +
+                         format_number(c_.pack.max_time) + " s; raise repose.pour_height (or set " +
+                         "repose.drop_height) or lower repose.particles");
+    return false;
+  }
+
+  // Root-mean-square speed of the poured grains (the base excluded).
+  [[nodiscard]] double rms_speed() const {
+    const auto& q = sys_.particles();
+    const auto max_id = static_cast<std::int64_t>(radii_.size());
     double s2 = 0.0;
     std::size_t k = 0;
     for (std::size_t i = 0; i < q.size(); ++i) {
@@ -668,131 +742,65 @@ ReposeResult repose(const DemCase& c, const RunControl& ctl, const ResumeOptions
       ++k;
     }
     return k > 0 ? std::sqrt(s2 / static_cast<double>(k)) : 0.0;
-  };
-  const double dt = c.run.timestep;
-  const auto check = std::max<std::int64_t>(1, std::llround(kRestCheckEvery / dt));
-  const auto max_steps_after = std::llround(c.pack.max_time / dt);
-  std::size_t next = 0;
-  std::int64_t since_last_batch = 0;
-  double col_lo = raised ? base_top + *rp.drop_height : z_lo;  // bottom of the column [m]
+  }
+
+  void save(CheckpointWriter& w) const {
+    w.put(rng_.s);
+    w.put(static_cast<std::uint64_t>(next_));
+    w.put(since_batch_);
+    w.put(col_lo_);
+  }
+  void load(CheckpointReader& in) {
+    std::uint64_t next64 = 0;
+    in.get(rng_.s);
+    in.get(next64);
+    in.get(since_batch_);
+    in.get(col_lo_);
+    if (next64 > radii_.size() || since_batch_ < 0 || !std::isfinite(col_lo_))
+      throw FileError(in.where() + "checkpoint is corrupted (pour counters out of range)");
+    next_ = static_cast<std::size_t>(next64);
+  }
+
+ private:
   // The top of the resting pile: the highest top of the poured grains on the disk that move
   // slower than kSettledFraction sqrt(g d_max) (falling grains excluded), at least the base.
-  const double settled_speed = kSettledFraction * std::sqrt(c.run.gravity * dmax);
-  auto resting_top = [&sys, max_id, cx, cy, disk_r, base_top, settled_speed]() {
-    const auto& q = sys.particles();
-    double top = base_top;
+  [[nodiscard]] double resting_top() const {
+    const auto& q = sys_.particles();
+    const auto max_id = static_cast<std::int64_t>(radii_.size());
+    double top = base_top_;
     for (std::size_t i = 0; i < q.size(); ++i) {
-      if (q.id[i] > max_id || std::hypot(q.x[i] - cx, q.y[i] - cy) >= disk_r) continue;
+      if (q.id[i] > max_id || std::hypot(q.x[i] - g_.cx, q.y[i] - g_.cy) >= g_.disk_r) continue;
       const double v2 = q.vx[i] * q.vx[i] + q.vy[i] * q.vy[i] + q.vz[i] * q.vz[i];
-      if (v2 < settled_speed * settled_speed) top = std::max(top, q.z[i] + q.radius[i]);
+      if (v2 < settled_speed_ * settled_speed_) top = std::max(top, q.z[i] + q.radius[i]);
     }
     return top;
-  };
-  auto pour_batch = [&]() {
-    std::vector<std::size_t> pick(sites.size());
-    std::iota(pick.begin(), pick.end(), std::size_t{0});
-    const std::size_t k = std::min(batch, count - next);
-    for (std::size_t q = 0; q < k; ++q)
-      std::swap(pick[q], pick[q + static_cast<std::size_t>(rng.next() % (pick.size() - q))]);
-    Particles more;
-    for (std::size_t q = 0; q < k; ++q, ++next) {
-      const double r = radii[next];
-      const Vec3& s0 = sites[pick[q]];
-      const double jitter = dmax - 2.0 * r;
-      more.add(static_cast<std::int64_t>(next) + 1, r,
-               ps.density * 4.0 / 3.0 * std::numbers::pi * r * r * r,
-               {s0.x + (rng.uniform() - 0.5) * jitter, s0.y + (rng.uniform() - 0.5) * jitter,
-                col_lo + s0.z + (rng.uniform() - 0.5) * jitter});
-    }
-    sys.add_particles(more);
-    res.poured = next;
-    since_last_batch = 0;
-  };
-  // A checkpoint holds the generator, the pour counters and the system; the setup above
-  // (sites, sizes, base layer) is redone on resume, the system state then replaces it.
-  const Fingerprint fp = repose_fingerprint(c);
-  if (opt.resume_dir) {
-    CheckpointReader in(*opt.resume_dir / "checkpoint.bin", fp);
-    std::uint64_t next64 = 0;
-    in.get(rng.s);
-    in.get(next64);
-    in.get(since_last_batch);
-    in.get(col_lo);
-    if (next64 > count || since_last_batch < 0 || !std::isfinite(col_lo))
-      throw FileError(in.where() + "checkpoint is corrupted (pour counters out of range)");
-    next = static_cast<std::size_t>(next64);
-    in.read_system(sys);
-    res.poured = next;
-    res.resumed = true;
   }
-  const auto ck_steps = steps_between(c.run.checkpoint_interval, dt);
-  const std::filesystem::path ck = ctl.out_dir / "checkpoint.bin";
-  Reporter rep(ctl, "repose", 0, sys.steps());
-  auto detail = [&rep, &next, count](const std::string& more) {
-    rep.set_detail("poured " + std::to_string(next) + "/" + std::to_string(count) + " grains" + more);
-  };
-  if (!res.resumed) pour_batch();
-  detail("");
-  while (true) {
-    sys.step();
-    ++since_last_batch;
-    rep.tick(sys.steps(), sys.particles().size());
-    if (sys.steps() % check == 0) {
-      const double fall_z = -2.0 * dmax;
-      sys.remove_if([&sys, fall_z](std::size_t i) { return sys.particles().z[i] < fall_z; });
-      const auto& p = sys.particles();
-      if (next < count) {
-        double zmax = -std::numeric_limits<double>::infinity();
-        for (std::size_t i = 0; i < p.size(); ++i) zmax = std::max(zmax, p.z[i] + p.radius[i]);
-        const double lo = raised ? resting_top() + *rp.drop_height : z_lo;
-        if (zmax < lo) {  // every grain below the column: room for the next batch
-          col_lo = lo;
-          pour_batch();
-          detail("");
-        } else if (since_last_batch > max_steps_after) {
-          throw ComputeError("repose: the pile reached the pouring column (top " + format_number(zmax * 1e3) +
-                             " mm above " + format_number(lo * 1e3) + " mm) for " +
-                             format_number(c.pack.max_time) + " s; raise repose.pour_height (or set " +
-                             "repose.drop_height) or lower repose.particles");
-        }
-      } else {
-        const double v = rms_poured();
-        if (v < c.pack.rest_velocity) break;
-        if (since_last_batch > max_steps_after)
-          throw ComputeError("repose: the pile is not at rest " + format_number(c.pack.max_time) +
-                             " s after the last batch (rms speed " + format_number(v * 1e3) +
-                             " mm/s > pack.rest_velocity " + format_number(c.pack.rest_velocity * 1e3) +
-                             " mm/s); raise pack.max_time or pack.rest_velocity");
-        detail(", rms speed " + mm_per_s(v) + ", at rest below " + mm_per_s(c.pack.rest_velocity));
-      }
-    }
-    const bool stop = ctl.stop_requested && ctl.stop_requested();
-    if (sys.steps() % ck_steps == 0 || stop) {
-      CheckpointWriter w(fp);
-      w.put(rng.s);
-      w.put(static_cast<std::uint64_t>(next));
-      w.put(since_last_batch);
-      w.put(col_lo);
-      w.finish(ck, sys);
-    }
-    if (stop) {
-      res.interrupted = true;
-      res.simulated_time = sys.time();
-      res.steps = sys.steps();
-      res.wall_seconds = seconds_since(t0);
-      return res;
-    }
-  }
-  rep.tick(sys.steps(), sys.particles().size(), true);
 
-  // Surface profile: highest grain top in radial bins of width d_max over the disk.
-  const auto& p = sys.particles();
-  const auto nbins = std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(disk_r / dmax)));
-  const double bw = disk_r / static_cast<double>(nbins);
+  System& sys_;
+  const DemCase& c_;
+  const ReposeGeometry& g_;
+  std::vector<Vec3> sites_;
+  std::vector<double> radii_;
+  double base_top_;
+  Rng rng_;
+  std::size_t batch_;
+  double settled_speed_;
+  double col_lo_;  // bottom of the column [m]
+  std::size_t next_ = 0;
+  std::int64_t since_batch_ = 0;
+};
+
+// The pile at rest: the surface profile (highest grain top in radial bins of width d_max over
+// the disk), the height at the axis above the base, atan(H/R) and the slope of a line fitted to
+// the profile between 0.25 and 0.75 R.
+void measure_pile(const Particles& p, const ReposeGeometry& g, std::int64_t max_id, double base_top,
+                  ReposeResult& res) {
+  const auto nbins = std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(g.disk_r / g.dmax)));
+  const double bw = g.disk_r / static_cast<double>(nbins);
   std::vector<double> top(nbins, -1.0);
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const double rho = std::hypot(p.x[i] - cx, p.y[i] - cy);
-    if (p.id[i] > max_id || p.z[i] < 0.0 || rho >= disk_r) continue;
+    const double rho = std::hypot(p.x[i] - g.cx, p.y[i] - g.cy);
+    if (p.id[i] > max_id || p.z[i] < 0.0 || rho >= g.disk_r) continue;
     ++res.on_disk;
     const auto b = std::min(nbins - 1, static_cast<std::size_t>(rho / bw));
     top[b] = std::max(top[b], p.z[i] + p.radius[i]);
@@ -803,12 +811,12 @@ ReposeResult repose(const DemCase& c, const RunControl& ctl, const ResumeOptions
     if (top[b] < 0.0) continue;
     const double rc = (static_cast<double>(b) + 0.5) * bw;
     res.profile.emplace_back(rc, top[b]);
-    if (rc < 0.25 * disk_r || rc > 0.75 * disk_r) continue;  // away from the apex and the rim
+    if (rc < 0.25 * g.disk_r || rc > 0.75 * g.disk_r) continue;  // away from the apex and the rim
     sx += rc; sy += top[b]; sxx += rc * rc; sxy += rc * top[b];
     ++nfit;
   }
   res.pile_height = top[0] > base_top ? top[0] - base_top : 0.0;
-  res.angle_height = std::atan(res.pile_height / disk_r);
+  res.angle_height = std::atan(res.pile_height / g.disk_r);
   if (nfit >= 2) {
     const double nf = static_cast<double>(nfit);
     const double slope = (nf * sxy - sx * sy) / (nf * sxx - sx * sx);
@@ -816,10 +824,11 @@ ReposeResult repose(const DemCase& c, const RunControl& ctl, const ResumeOptions
   } else {
     res.angle_fit = std::numeric_limits<double>::quiet_NaN();
   }
-  res.simulated_time = sys.time();
-  res.steps = sys.steps();
-  res.wall_seconds = seconds_since(t0);
+}
 
+// pile.vtp, profile.csv and summary.json of a finished pile.
+void write_pile_outputs(const DemCase& c, const RunControl& ctl, const ContactModel& model,
+                        const ReposeGeometry& g, const Particles& p, double base_top, ReposeResult& res) {
   write_vtp(ctl.out_dir / "pile.vtp", p);
   Table t;
   t.names = {"rho_m", "top_m"};
@@ -830,16 +839,17 @@ ReposeResult repose(const DemCase& c, const RunControl& ctl, const ResumeOptions
   }
   write_csv(ctl.out_dir / "profile.csv", t);
   constexpr double kDeg = 180.0 / std::numbers::pi;
+  const auto& drop = c.repose.drop_height;
   res.summary = {{"version", kVersion},
                  {"citations", citations_json(model.citations())},
                  {"command", "dem repose"},
                  {"case", case_json(c, model)},
                  {"threads", ctl.threads},
                  {"resumed", res.resumed},
-                 {"disk_radius_m", disk_r},
-                 {"pour_height_m", z_top},
-                 {"pour_radius_m", pour_r},
-                 {"drop_height_m", raised ? nlohmann::json(*rp.drop_height) : nlohmann::json(nullptr)},
+                 {"disk_radius_m", g.disk_r},
+                 {"pour_height_m", g.z_top},
+                 {"pour_radius_m", g.pour_r},
+                 {"drop_height_m", drop ? nlohmann::json(*drop) : nlohmann::json(nullptr)},
                  {"poured", res.poured},
                  {"on_disk", res.on_disk},
                  {"pile_height_m", res.pile_height},
@@ -852,6 +862,93 @@ ReposeResult repose(const DemCase& c, const RunControl& ctl, const ResumeOptions
                  {"wall_s", res.wall_seconds},
                  {"warnings", c.warnings}};
   write_file_atomic(ctl.out_dir / "summary.json", res.summary.dump(2) + "\n");
+}
+
+}  // namespace
+
+ReposeResult repose(const DemCase& c, const RunControl& ctl, const ResumeOptions& opt) {
+  const auto t0 = Clock::now();
+  ReposeResult res;
+  const ReposeGeometry g = repose_geometry(c);
+  std::vector<Vec3> sites = column_sites(g);
+  const auto count = static_cast<std::size_t>(c.repose.particles);
+  Rng rng{c.pack.seed};
+  std::vector<double> radii = sample_radii(c.particles, count, rng);
+
+  SystemConfig cfg = system_config(c, ctl.threads);
+  cfg.width_x = cfg.width_y = g.width;
+  cfg.floor_radius = g.disk_r;
+  cfg.floor_cx = g.cx;
+  cfg.floor_cy = g.cy;
+  const ContactModel model = material_model(c);
+  System sys(cfg, model, Particles{});
+  const auto max_id = static_cast<std::int64_t>(count);
+  const double base_top = glue_rough_base(sys, c.particles, g, max_id + 1, rng);
+  Pour pour(sys, c, g, std::move(sites), std::move(radii), base_top, rng);
+
+  // A checkpoint holds the pour's state and the system; the setup above (sites, sizes, base
+  // layer) is redone on resume, the system state then replaces it.
+  const Fingerprint fp = repose_fingerprint(c);
+  if (opt.resume_dir) {
+    CheckpointReader in(*opt.resume_dir / "checkpoint.bin", fp);
+    pour.load(in);
+    in.read_system(sys);
+    res.resumed = true;
+  }
+  const double dt = c.run.timestep;
+  const auto check = std::max<std::int64_t>(1, std::llround(kRestCheckEvery / dt));
+  const auto max_steps_waiting = std::llround(c.pack.max_time / dt);
+  const auto ck_steps = steps_between(c.run.checkpoint_interval, dt);
+  const std::filesystem::path ck = ctl.out_dir / "checkpoint.bin";
+  Reporter rep(ctl, "repose", 0, sys.steps());
+  auto detail = [&rep, &pour](const std::string& more) {
+    rep.set_detail("poured " + std::to_string(pour.poured()) + "/" + std::to_string(pour.count()) +
+                   " grains" + more);
+  };
+  if (!res.resumed) pour.batch();
+  detail("");
+  const double fall_z = -2.0 * g.dmax;
+  while (true) {
+    sys.step();
+    pour.count_step();
+    rep.tick(sys.steps(), sys.particles().size());
+    if (sys.steps() % check == 0) {
+      sys.remove_if([&sys, fall_z](std::size_t i) { return sys.particles().z[i] < fall_z; });
+      if (!pour.all_poured()) {
+        if (pour.batch_if_room(max_steps_waiting)) detail("");
+      } else {
+        const double v = pour.rms_speed();
+        if (v < c.pack.rest_velocity) break;
+        if (pour.steps_since_batch() > max_steps_waiting)
+          throw ComputeError("repose: the pile is not at rest " + format_number(c.pack.max_time) +
+                             " s after the last batch (rms speed " + format_number(v * 1e3) +
+                             " mm/s > pack.rest_velocity " + format_number(c.pack.rest_velocity * 1e3) +
+                             " mm/s); raise pack.max_time or pack.rest_velocity");
+        detail(", rms speed " + mm_per_s(v) + ", at rest below " + mm_per_s(c.pack.rest_velocity));
+      }
+    }
+    const bool stop = ctl.stop_requested && ctl.stop_requested();
+    if (sys.steps() % ck_steps == 0 || stop) {
+      CheckpointWriter w(fp);
+      pour.save(w);
+      w.finish(ck, sys);
+    }
+    if (stop) {
+      res.poured = pour.poured();
+      res.interrupted = true;
+      res.simulated_time = sys.time();
+      res.steps = sys.steps();
+      res.wall_seconds = seconds_since(t0);
+      return res;
+    }
+  }
+  rep.tick(sys.steps(), sys.particles().size(), true);
+  res.poured = pour.poured();
+  measure_pile(sys.particles(), g, max_id, base_top, res);
+  res.simulated_time = sys.time();
+  res.steps = sys.steps();
+  res.wall_seconds = seconds_since(t0);
+  write_pile_outputs(c, ctl, model, g, sys.particles(), base_top, res);
   return res;
 }
 

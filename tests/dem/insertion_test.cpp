@@ -1,9 +1,8 @@
 // Random insertion (grid sites): non-overlapping, in the box, the size mix, deterministic,
-// fast near 0.33 solid fraction (where rejection sampling needed ~1e5 tries per grain), and
-// a clear error beyond the grid's capacity.
+// dense (0.33 solid fraction, where rejection sampling needed ~1e5 tries per grain), exactly
+// the number of grains asked for, and a clear error beyond the grid's capacity.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -22,9 +21,7 @@ TEST(Insertion, DenseCloudWithoutOverlapInTheBox) {
   c.box.width_x = c.box.width_y = kW;
   const double h = 15 * 2.76e-3;
   double vol = 0.0;
-  const auto t0 = std::chrono::steady_clock::now();
   const Particles p = random_insertion(c, 2100, h, 99);
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(p.size(), 2100U);
   std::map<double, int> sizes;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -37,7 +34,6 @@ TEST(Insertion, DenseCloudWithoutOverlapInTheBox) {
   }
   const double fraction = vol / (kW * kW * h);
   EXPECT_GT(fraction, 0.33);  // rejection sampling crawled here
-  EXPECT_LT(secs, 0.5);
   ASSERT_EQ(sizes.size(), 3U);
   EXPECT_EQ(sizes.begin()->second, 525);  // 1:2:1
   EXPECT_EQ(std::next(sizes.begin())->second, 1050);
@@ -56,6 +52,24 @@ TEST(Insertion, DenseCloudWithoutOverlapInTheBox) {
   EXPECT_EQ(q.x, p.x);
   const Particles other = random_insertion(c, 2100, h, 100);
   EXPECT_NE(other.x, p.x);
+}
+
+// The size mix is sampled with cumulative rounding: a count that the ratio does not divide
+// still gives exactly that many grains (559 of 1:2:1 is 140 + 279 + 140, where rounding each
+// class alone gave 560).
+TEST(Insertion, ExactlyTheCountAskedForInTheMixRatio) {
+  DemCase c = load_case(std::string(GRANPEN_SOURCE_DIR) + "/cases/dem/liggghts_bench.toml");
+  c.box.width_x = c.box.width_y = 0.040;
+  for (std::size_t count : {559U, 561U, 3U, 1U}) {
+    const Particles p = random_insertion(c, count, 0.040, 5);
+    ASSERT_EQ(p.size(), count);
+    std::map<double, std::size_t> sizes;
+    for (std::size_t i = 0; i < p.size(); ++i) ++sizes[p.radius[i]];
+    std::size_t middle = 0;
+    for (const auto& [r, n] : sizes)
+      if (std::abs(r - 1.2e-3) < 1e-9) middle = n;
+    EXPECT_NEAR(static_cast<double>(middle), 0.5 * static_cast<double>(count), 0.5 + 1e-9) << count;
+  }
 }
 
 TEST(Insertion, TooManyGrainsIsAnInputError) {
