@@ -17,6 +17,7 @@
 #include "compare/report.hpp"
 #include "compare/study.hpp"
 #include "app/stop_signal.hpp"
+#include "app/study_progress.hpp"
 #include "core/error.hpp"
 #include "core/output.hpp"
 
@@ -46,18 +47,12 @@ int run(const CompareOptions& o) {
   ctl.threads = threads;
   ctl.stop_requested = [] { return stop_requested(); };
   install_stop_handlers();
-  if (!o.quiet) {
-    ctl.message = [](const std::string& line) { std::cout << line << std::endl; };
-    if (isatty(fileno(stderr)))
-      ctl.dem_progress = [](const std::string& phase, double done) {
-        std::fprintf(stderr, "\r  %s: %5.1f %%   ", phase.c_str(), 100.0 * done);
-        std::fflush(stderr);
-      };
-  }
+  const StudyDisplay display(ctl, "granpen compare", o.quiet);
   if (!o.quiet)  // --quiet: no progress; an error is then the only output
     std::cout << "granpen compare: study '" << study.name << "', " << study.cases.size()
               << " cases -> " << out.string() << "\n";
   const auto result = run_until_stopped("granpen compare", [&] { return compare::run_study(study, ctl); });
+  display.finish();
   if (!result) return stop_exit_code();
   compare::ReportOptions ropt;
   ropt.plots = !o.no_plots;

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -20,6 +21,7 @@
 #include "app/threads.hpp"
 #include "core/error.hpp"
 #include "core/output.hpp"
+#include "core/progress.hpp"
 #include "dem/case.hpp"
 #include "dem/layer.hpp"
 #include "dem/snapshot.hpp"
@@ -51,28 +53,32 @@ void check_outputs(const DemOptions& o, const OutputFolder& folder,
   for (const char* n : names) check.declare(folder.path() / n, "output file");
 }
 
-dem::RunControl control(const DemOptions& o, const OutputFolder& folder) {
+// The run control of a DEM command, with its progress display on standard error (live on a
+// terminal, plain lines at a steady pace otherwise; none with --quiet).
+struct DemRun {
   dem::RunControl ctl;
+  std::shared_ptr<ProgressLine> line;
+  void end_progress() const {
+    if (line) line->finish();
+  }
+};
+
+DemRun control(const DemOptions& o, const OutputFolder& folder, const std::string& command) {
+  DemRun run;
+  dem::RunControl& ctl = run.ctl;
   ctl.threads = resolve_threads(o.threads);
   ctl.out_dir = folder.path();
   ctl.stop_requested = [] { return stop_requested(); };
   install_stop_handlers();
-  if (!o.quiet && isatty(fileno(stderr))) {
-    ctl.progress = [](const dem::Progress& p) {
-      // "\033[K" clears the rest of the line (the previous report may have been longer)
-      if (p.total > 0)
-        std::fprintf(stderr, "\r%s: %lld/%lld steps, %.0f steps/s, %zu particles, ETA %.0f s%s%s\033[K",
-                     p.phase.c_str(), static_cast<long long>(p.done), static_cast<long long>(p.total),
-                     p.steps_per_second, p.particles, p.eta_seconds, p.detail.empty() ? "" : ", ",
-                     p.detail.c_str());
-      else  // settling and pouring: the end is a rest criterion, not a step count
-        std::fprintf(stderr, "\r%s: step %lld, %.0f steps/s, %zu particles%s%s\033[K", p.phase.c_str(),
-                     static_cast<long long>(p.done), p.steps_per_second, p.particles,
-                     p.detail.empty() ? "" : ", ", p.detail.c_str());
-      std::fflush(stderr);
+  if (!o.quiet) {
+    const ProgressStyle style = progress_style(stderr);
+    run.line = std::make_shared<ProgressLine>(stderr, style, style.live ? "" : "granpen dem " + command + ": ");
+    if (!style.live) ctl.progress_every = std::min(ctl.progress_every, style.interval);
+    ctl.progress = [line = run.line](const dem::Progress& p) {
+      line->show(dem::progress_text(p), p.total > 0 && p.done == p.total);  // the end always shows
     };
   }
-  return ctl;
+  return run;
 }
 
 dem::DemCase load(const DemOptions& o) {
@@ -91,12 +97,13 @@ int run_pack(const DemOptions& o) {
   const dem::DemCase c = load(o);
   OutputFolder folder(o.out, "--out");
   check_outputs(o, folder, {"checkpoint.bin", "layer.dump", "layer.vtp", "summary.json"});
-  const auto ctl = control(o, folder);
+  const DemRun run = control(o, folder, "pack");
+  const dem::RunControl& ctl = run.ctl;
   dem::ResumeOptions opt;
   if (!o.resume.empty()) opt.resume_dir = o.resume;
   const dem::PackResult r = dem::pack(c, ctl, opt);
   folder.keep();
-  if (ctl.progress) std::cerr << "\n";
+  run.end_progress();
   if (r.interrupted) return interrupted("pack", r.steps, o);
   if (o.quiet) return kExitOk;
   std::cout << "inserted " << r.inserted << ", kept " << r.kept << " particles\n"
@@ -113,7 +120,8 @@ int run_penetrate(const DemOptions& o) {
   const dem::Layer layer = dem::read_dump(o.layer);
   OutputFolder folder(o.out, "--out");
   check_outputs(o, folder, {"checkpoint.bin", "force_depth.csv", "summary.json"});
-  const auto ctl = control(o, folder);
+  const DemRun run = control(o, folder, "penetrate");
+  const dem::RunControl& ctl = run.ctl;
   dem::PenetrateOptions opt;
   opt.stop_depth = o.depth;
   opt.allow_floor_contact = o.allow_floor_contact;
@@ -123,7 +131,7 @@ int run_penetrate(const DemOptions& o) {
     opt.snapshot_depths = dem::parse_snapshot_depths(o.snapshot_depths, o.depth.value_or(c.cone.final_depth()));
   const dem::PenetrateResult r = dem::penetrate(c, layer, ctl, opt);
   folder.keep();
-  if (ctl.progress) std::cerr << "\n";
+  run.end_progress();
   if (r.interrupted) return interrupted("penetrate", r.steps, o);
   if (o.quiet) return kExitOk;
   std::cout << r.particles << " particles, " << r.steps << " steps in " << r.wall_seconds << " s ("
@@ -153,12 +161,13 @@ int run_repose(const DemOptions& o) {
   const dem::DemCase c = load(o);
   OutputFolder folder(o.out, "--out");
   check_outputs(o, folder, {"checkpoint.bin", "pile.vtp", "profile.csv", "summary.json"});
-  const auto ctl = control(o, folder);
+  const DemRun run = control(o, folder, "repose");
+  const dem::RunControl& ctl = run.ctl;
   dem::ResumeOptions opt;
   if (!o.resume.empty()) opt.resume_dir = o.resume;
   const dem::ReposeResult r = dem::repose(c, ctl, opt);
   folder.keep();
-  if (ctl.progress) std::cerr << "\n";
+  run.end_progress();
   if (r.interrupted) return interrupted("repose", r.steps, o);
   if (o.quiet) return kExitOk;
   constexpr double kDeg = 180.0 / 3.14159265358979323846;

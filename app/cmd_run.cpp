@@ -31,6 +31,7 @@
 #include "app/threads.hpp"
 #include "app/model_job.hpp"
 #include "app/stop_signal.hpp"
+#include "app/study_progress.hpp"
 #include "compare/harness.hpp"
 #include "compare/report.hpp"
 #include "compare/study.hpp"
@@ -243,22 +244,9 @@ int run(const RunOptions& o) {
   ctl.threads = threads;
   ctl.stop_requested = [] { return stop_requested(); };
   install_stop_handlers();
-  ctl.message = [](const std::string& line) { std::cout << line << std::endl; };
-  const bool tty = isatty(fileno(stdout));
-  ctl.dem_progress = [tty, last = -1](const std::string& phase, double done) mutable {
-    const int pct = static_cast<int>(100.0 * done);
-    if (tty) {
-      std::printf("\r    %s: %3d %%   ", phase.c_str(), pct);
-    } else if (pct / 25 != last / 25) {
-      std::printf("    %s: %d %%\n", phase.c_str(), pct);
-    } else {
-      return;
-    }
-    last = pct;
-    std::fflush(stdout);
-  };
+  const StudyDisplay display(ctl, "granpen run", false);
   const auto finished = run_until_stopped("granpen run", [&] { return compare::run_study(study, ctl); });
-  if (tty) std::cout << "\n";
+  display.finish();
   if (!finished) return stop_exit_code();
   const compare::StudyResult& result = *finished;
 

@@ -1,5 +1,6 @@
 #include "compare/harness.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include "core/hash.hpp"
 #include "core/input_file.hpp"
 #include "core/output.hpp"
+#include "core/progress.hpp"
 #include "core/units.hpp"
 #include "core/version.hpp"
 #include "dem/case.hpp"
@@ -71,26 +73,89 @@ bool resumable(const std::filesystem::path& dir, const std::string& stamp) {
          std::filesystem::is_regular_file(dir / "checkpoint.bin", ec);
 }
 
+// The penetration steps of one DEM run of `dc` (relaxation and stroke), as dem::penetrate
+// counts them: the weight of the run in the study's ETA.
+double penetration_steps(const dem::DemCase& dc) {
+  const double dt = dc.run.timestep;
+  return std::round(dc.cone.relax_time / dt) + std::ceil((dc.cone.gap + dc.cone.final_depth()) / (dc.cone.speed * dt));
+}
+
+// The progress of all the DEM runs of a study and the time left for its penetrations
+// (core/progress.hpp, EtaEstimator): each run weighs its steps; reused runs and the part of a
+// resumed run done before count as done, not in the rate.
+class DemTracker {
+ public:
+  explicit DemTracker(const HarnessControl& ctl) : ctl_(ctl) {}
+  void plan(double steps) {
+    eta_.add_work(steps);
+    ++runs_;
+  }
+  void reused(double steps) {
+    eta_.skip(steps);
+    ++run_;
+  }
+  void begin(double steps) {
+    work_ = steps;
+    first_ = -1.0;
+    t0_ = Clock::now();
+    ++run_;
+  }
+  void end() {
+    done_ += work_ * (1.0 - std::max(0.0, first_));
+    seconds_ += std::chrono::duration<double>(Clock::now() - t0_).count();
+    eta_.update(done_, seconds_);
+    work_ = 0.0;
+  }
+  /// The progress callback of a penetration (`penetration`) or a packing run.
+  std::function<void(const dem::Progress&)> callback(const std::string& label, bool penetration) {
+    if (!ctl_.dem_progress) return {};
+    return [this, label, penetration](const dem::Progress& p) {
+      if (penetration && p.total > 0) {
+        const double total = static_cast<double>(p.total);
+        if (first_ < 0.0) {  // the first report: the part done before this session
+          first_ = static_cast<double>(p.first) / total;
+          eta_.skip(work_ * first_);
+        }
+        const double frac = std::min(1.0, static_cast<double>(p.done) / total);
+        eta_.update(done_ + work_ * (frac - first_),
+                    seconds_ + std::chrono::duration<double>(Clock::now() - t0_).count());
+      }
+      StudyProgress sp;
+      sp.label = label;
+      sp.run_text = dem::progress_text(p);
+      sp.overall = eta_.fraction();
+      sp.run = run_;
+      sp.runs = runs_;
+      sp.eta_seconds = eta_.eta_seconds();
+      ctl_.dem_progress(sp);
+    };
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  const HarnessControl& ctl_;
+  EtaEstimator eta_;
+  std::size_t run_ = 0, runs_ = 0;
+  double work_ = 0.0, first_ = -1.0, done_ = 0.0, seconds_ = 0.0;
+  Clock::time_point t0_;
+};
+
 dem::RunControl dem_control(const HarnessControl& ctl, const std::filesystem::path& dir,
-                            const std::string& label) {
+                            std::function<void(const dem::Progress&)> progress) {
   create_folder(dir, "DEM run folder");
   dem::RunControl rc;
   rc.threads = ctl.threads;
   rc.out_dir = dir;
   rc.stop_requested = ctl.stop_requested;
-  if (ctl.dem_progress) {
-    rc.progress = [&ctl, label](const dem::Progress& p) {
-      ctl.dem_progress(label + " " + p.phase,
-                       p.total > 0 ? static_cast<double>(p.done) / static_cast<double>(p.total) : 0.0);
-    };
-  }
+  rc.progress = std::move(progress);
+  if (ctl.progress_every > 0.0) rc.progress_every = ctl.progress_every;
   return rc;
 }
 
 // Packs (or reuses) the layer of a DEM case: one per case file content and seed, shared by the
 // dry and wet runs of every cone of the study (section 2.3: pack with C = 0, then set C).
 std::filesystem::path layer_for(const dem::DemCase& dc, const std::string& case_text,
-                                const HarnessControl& ctl, StudyResult& totals) {
+                                const HarnessControl& ctl, StudyResult& totals, DemTracker& tracker) {
   require_safe_file_name(dc.name, dc.source.string() + ": DEM case name");
   const std::string key = dc.name + "_seed" + std::to_string(dc.pack.seed);
   const auto dir = ctl.out_dir / "dem" / "layers" / key;
@@ -112,7 +177,7 @@ std::filesystem::path layer_for(const dem::DemCase& dc, const std::string& case_
     say(ctl, "  layer " + key + ": resuming the interrupted packing from its checkpoint");
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const dem::RunControl rc = dem_control(ctl, dir, "pack " + key);
+  const dem::RunControl rc = dem_control(ctl, dir, tracker.callback("pack " + key, false));
   write_stamp(dir / "pending.json", stamp, 0.0, dc.source.string());
   const dem::PackResult r = dem::pack(pack_case, rc, resume);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -130,20 +195,28 @@ std::filesystem::path layer_for(const dem::DemCase& dc, const std::string& case_
 }
 
 // One DEM run of a case at one C, on the layer packed with `seed` (absent: the case's own).
-RunResult dem_run(const StudyCase& c, double cohesion, std::optional<std::uint64_t> seed,
-                  const HarnessControl& ctl, StudyResult& totals) {
-  const std::string case_text = read_input_text(*c.dem_case, kMaxTextInputBytes, "case file");
+// The DEM case of a study case's run at one C on the layer of `seed`.
+dem::DemCase run_case(const StudyCase& c, double cohesion, std::optional<std::uint64_t> seed) {
   dem::DemCase dc = dem::load_case(*c.dem_case);
   if (seed) dc.pack.seed = *seed;
-  if (dc.material.name != c.material.name)
-    throw InputError("case '" + c.name + "': material '" + c.material.name +
-                     "' differs from the DEM case's '" + dc.material.name + "' (" +
-                     c.dem_case->string() + ")");
-  const auto layer_file = layer_for(dc, case_text, ctl, totals);
   dc.cone.half_angle = c.cone.half_angle;
   dc.cone.radius = c.cone.radius;
   if (c.stop_depth) dc.cone.stop_depth = c.stop_depth;
   dc.contact.cohesion = cohesion;
+  return dc;
+}
+
+RunResult dem_run(const StudyCase& c, double cohesion, std::optional<std::uint64_t> seed,
+                  const HarnessControl& ctl, StudyResult& totals, DemTracker& tracker) {
+  const std::string case_text = read_input_text(*c.dem_case, kMaxTextInputBytes, "case file");
+  dem::DemCase dc = run_case(c, cohesion, seed);
+  if (dc.material.name != c.material.name)
+    throw InputError("case '" + c.name + "': material '" + c.material.name +
+                     "' differs from the DEM case's '" + dc.material.name + "' (" +
+                     c.dem_case->string() + ")");
+  dem::DemCase pack_case = dem::load_case(*c.dem_case);  // the layer is packed as the file says
+  if (seed) pack_case.pack.seed = *seed;
+  const auto layer_file = layer_for(pack_case, case_text, ctl, totals, tracker);
   const std::string tag =
       c.name + "_" + cohesion_tag(cohesion) + (seed ? "_seed" + std::to_string(*seed) : std::string());
   const auto dir = ctl.out_dir / "dem" / "runs" / tag;
@@ -160,6 +233,7 @@ RunResult dem_run(const StudyCase& c, double cohesion, std::optional<std::uint64
   if (read_stamp(dir / "stamp.json") == stamp && std::filesystem::exists(csv)) {
     rr.reused = true;
     rr.wall_seconds = read_stamp_seconds(dir / "stamp.json");
+    tracker.reused(penetration_steps(dc));
     ++totals.dem_reused;
     say(ctl, "  " + tag + ": up to date, reused");
   } else {
@@ -173,9 +247,11 @@ RunResult dem_run(const StudyCase& c, double cohesion, std::optional<std::uint64
     }
     const dem::Layer layer = dem::read_dump(layer_file);
     const auto t0 = std::chrono::steady_clock::now();
-    const dem::RunControl rc = dem_control(ctl, dir, tag);
+    const dem::RunControl rc = dem_control(ctl, dir, tracker.callback(tag, true));
     write_stamp(dir / "pending.json", stamp, 0.0, c.dem_case->string());
+    tracker.begin(penetration_steps(dc));
     const dem::PenetrateResult r = dem::penetrate(dc, layer, rc, popt);
+    tracker.end();
     rr.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (r.interrupted)
       throw ComputeError("DEM run " + tag + " interrupted on request (checkpoint in " +
@@ -305,6 +381,13 @@ StudyResult run_study(const Study& study, const HarnessControl& ctl) {
   const auto t0 = std::chrono::steady_clock::now();
   StudyResult res;
   res.study = study;
+  DemTracker tracker(ctl);
+  for (const StudyCase& c : study.cases) {
+    if (!c.dem_case) continue;
+    const std::size_t layers = std::max<std::size_t>(1, c.seeds.size());
+    for (const double C : c.cohesion)
+      for (std::size_t l = 0; l < layers; ++l) tracker.plan(penetration_steps(run_case(c, C, std::nullopt)));
+  }
   std::size_t k = 0;
   for (const StudyCase& c : study.cases) {
     ++k;
@@ -320,7 +403,7 @@ StudyResult run_study(const Study& study, const HarnessControl& ctl) {
     for (const auto& seed : seeds) {
       std::vector<RunResult> runs;
       for (std::size_t i = 0; i < c.cohesion.size(); ++i)
-        runs.push_back(c.dem_case ? dem_run(c, c.cohesion[i], seed, ctl, res) : file_run(c, i));
+        runs.push_back(c.dem_case ? dem_run(c, c.cohesion[i], seed, ctl, res, tracker) : file_run(c, i));
       layer_runs.push_back(std::move(runs));
     }
     std::optional<SliplineCoefficients> sl;

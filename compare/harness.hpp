@@ -73,11 +73,24 @@ struct StudyResult {
   std::size_t dem_runs = 0, dem_reused = 0, layers_packed = 0, layers_reused = 0;
 };
 
+/// Where the DEM runs of a study stand, for a progress display.
+struct StudyProgress {
+  std::string label;       // the run: "pack run_default_seed5", "angular_t30_C0"
+  std::string run_text;    // its own report (dem::progress_text)
+  double overall = 0.0;    // fraction of all the study's DEM penetration steps done
+  std::size_t run = 0, runs = 0;  // penetration runs started so far (reused ones included), planned
+  // Seconds left for all the study's DEM penetrations, from the rate of those run so far in
+  // this session (none before the first report of the first one; packing is not counted: its
+  // end is a rest criterion, not known in advance).
+  std::optional<double> eta_seconds;
+};
+
 struct HarnessControl {
   std::filesystem::path out_dir;                       // DEM runs go to out_dir/dem
   int threads = 1;
   std::function<void(const std::string&)> message;     // progress lines; may be empty
-  std::function<void(const std::string&, double)> dem_progress;  // phase, fraction done
+  std::function<void(const StudyProgress&)> dem_progress;   // about once a second during DEM runs
+  double progress_every = 0.0;  // [s] between two dem_progress calls (0: the DEM default, 1 s)
   std::function<bool()> stop_requested;
 };
 

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <numbers>
 #include <limits>
@@ -18,14 +19,16 @@
 #include "core/error.hpp"
 #include "core/hash.hpp"
 #include "core/input_file.hpp"
+#include "core/progress.hpp"
 #include "core/version.hpp"
+#include "dem/cone_start.hpp"
 #include "dem/snapshot.hpp"
 
 namespace granpen::dem {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kProgressEvery = 1.0;          // [s] wall time between progress reports
+constexpr double kMinProgressEvery = 0.05;      // [s] least wall time between progress reports
 constexpr double kInsertionMargin = 1.08;       // extra grains inserted, removed by the trim
 constexpr double kRestCheckEvery = 2.0e-3;      // [s] simulated time between rest checks
 constexpr double kDropColumn = 2.0;             // raised pouring column: height in d_max
@@ -57,13 +60,15 @@ class Reporter {
   void tick(std::int64_t done, std::size_t n, bool force = false) {
     if (!ctl_.progress) return;
     const auto now = Clock::now();
-    if (!force && std::chrono::duration<double>(now - last_).count() < kProgressEvery) return;
+    const double every = std::max(kMinProgressEvery, ctl_.progress_every);
+    if (!force && std::chrono::duration<double>(now - last_).count() < every) return;
     last_ = now;
     const double el = std::chrono::duration<double>(now - t0_).count();
     Progress p;
     p.phase = phase_;
     p.done = done;
     p.total = total_;
+    p.first = done0_;
     p.particles = n;
     p.detail = detail_;
     p.steps_per_second = el > 0.0 ? static_cast<double>(done - done0_) / el : 0.0;
@@ -1039,6 +1044,13 @@ PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl
   const auto vtk_steps = steps_between(c.run.vtk_interval, dt);
   const std::filesystem::path ck = ctl.out_dir / "checkpoint.bin";
   const Vec3 start_tip{0.5 * c.box.width_x, 0.5 * c.box.width_y, st.free_surface + c.cone.gap};
+  // A grain in the cone's start position would be hit by the whole overlap at once: refused
+  // now (the layer as read), and again when the cone is placed after the relaxation.
+  const auto require_clear_start = [&](const char* when) {
+    require_clear_cone_start(sys.particles(), geom, start_tip, c.box.width_x, c.box.width_y,
+                             c.cone.gap, st.free_surface, c.source.string(), when);
+  };
+  if (!sys.cone()) require_clear_start("at the start");
   PenetrateResult res;
   res.free_surface = st.free_surface;
   Reporter rep(ctl, "penetrate", st.total_steps, st.done);
@@ -1050,6 +1062,7 @@ PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl
       cs.geometry = geom;
       cs.tip = start_tip;
       cs.velocity = {0.0, 0.0, -c.cone.speed};
+      require_clear_start("after the layer's relaxation");
       sys.set_cone(cs);
       sys.compute_forces();
     }
@@ -1087,6 +1100,7 @@ PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl
     rep.tick(st.done, sys.particles().size());
   }
   const double loop_s = seconds_since(loop_t0);
+  if (!res.interrupted) rep.tick(st.done, sys.particles().size(), true);  // the last report: 100 %
   res.rows = st.rows;
   if (!res.interrupted) {
     write_checkpoint(ck, fp, sys, st);
@@ -1131,6 +1145,22 @@ PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl
                  {"warnings", c.warnings}};
   write_file_atomic(ctl.out_dir / "summary.json", res.summary.dump(2) + "\n");
   return res;
+}
+
+std::string progress_text(const Progress& p) {
+  char buf[256];
+  const std::string detail = p.detail.empty() ? "" : ", " + p.detail;
+  if (p.total > 0) {
+    const double pct = 100.0 * static_cast<double>(p.done) / static_cast<double>(p.total);
+    std::snprintf(buf, sizeof buf, "%s: %.1f %% (%lld/%lld steps), %.0f steps/s, %zu particles, ETA ",
+                  p.phase.c_str(), pct, static_cast<long long>(p.done), static_cast<long long>(p.total),
+                  p.steps_per_second, p.particles);
+    return buf + format_duration(p.eta_seconds) + detail;
+  }
+  // settling and pouring: the end is a rest criterion, not a step count
+  std::snprintf(buf, sizeof buf, "%s: step %lld, %.0f steps/s, %zu particles", p.phase.c_str(),
+                static_cast<long long>(p.done), p.steps_per_second, p.particles);
+  return buf + detail;
 }
 
 }  // namespace granpen::dem

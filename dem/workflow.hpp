@@ -19,15 +19,21 @@ namespace granpen::dem {
 struct Progress {
   std::string phase;
   std::int64_t done = 0, total = 0;  // steps
+  std::int64_t first = 0;            // steps done when this invocation started (a resumed run's)
   double steps_per_second = 0.0;
   double eta_seconds = 0.0;
   std::size_t particles = 0;
   std::string detail;  // what the run is waiting for, e.g. "rms speed 3.1 mm/s, rest below 1 mm/s"
 };
 
+/// The report as one line: "penetrate: 45.2 % (1234/2730 steps), 1520 steps/s, 1500
+/// particles, ETA 12 s" (a phase whose end is a rest criterion shows its step and detail).
+std::string progress_text(const Progress& p);
+
 struct RunControl {
   int threads = 1;
-  std::function<void(const Progress&)> progress;  // called about once a second; may be empty
+  std::function<void(const Progress&)> progress;  // called every progress_every s; may be empty
+  double progress_every = 1.0;                    // [s] wall time between reports (at least 0.05)
   std::function<bool()> stop_requested;           // polled every step; may be empty
   std::filesystem::path out_dir;                  // must exist
 };
