@@ -1016,13 +1016,26 @@ void System::step() {
 }
 
 void System::diverged(std::size_t i, const std::string& what) const {
+  // A grain deep inside the cone was not brought there by a too large time step: the cone was
+  // placed into it (or pushed through it): say so instead of blaming dt.
+  std::string cause;
+  if (cone_) {
+    const Vec3 c{cone_->tip.x + wrap_delta(p_.x[i] - cone_->tip.x, cfg_.width_x),
+                 cone_->tip.y + wrap_delta(p_.y[i] - cone_->tip.y, cfg_.width_y), p_.z[i]};
+    const double overlap = p_.radius[i] - cone_distance(cone_->geometry, cone_->tip, c).distance;
+    if (overlap > cfg_.max_overlap * p_.radius[i])
+      cause = "; cause: the grain overlaps the cone by " + format_number(overlap * 1e3) +
+              " mm (a cone placed into the layer: start it higher with cone.gap)";
+  }
+  if (cause.empty())
+    cause = "; likely cause: time step dt = " + format_number(cfg_.timestep) +
+            " s too large for the contact stiffness (see run.rayleigh_fraction), or overlapping "
+            "start positions";
   throw ComputeError(
       "run diverged at step " + std::to_string(steps_) + " (t = " + format_number(time_) +
       " s): particle id " + std::to_string(p_.id[i]) + " at (" + format_number(p_.x[i] * 1e3) +
       ", " + format_number(p_.y[i] * 1e3) + ", " + format_number(p_.z[i] * 1e3) + ") mm: " + what +
-      "; likely cause: time step dt = " + format_number(cfg_.timestep) +
-      " s too large for the contact stiffness (see run.rayleigh_fraction), or overlapping start "
-      "positions; the last good checkpoint is kept");
+      cause + "; the last good checkpoint is kept");
 }
 
 std::size_t System::contact_count() const {
