@@ -18,7 +18,9 @@
 #include <string>
 #include <vector>
 
+#include "compare/harness.hpp"
 #include "compare/series.hpp"
+#include "compare/verdict.hpp"
 #include "core/error.hpp"
 #include "core/material.hpp"
 #include "core/params.hpp"
@@ -611,10 +613,125 @@ py::dict fit_dict(const compare::PowerLawFit& f) {
   return d;
 }
 
+py::object optional_mean_sd(const std::optional<compare::MeanSd>& s) {
+  return s ? py::object(mean_sd(*s)) : py::object(py::none());
+}
+
+py::dict slipline_dict(const compare::SliplineCoefficients& k) {
+  py::dict d;
+  d["K_phi"] = k.K_phi;
+  d["K_c"] = k.K_c;
+  d["extent"] = k.extent;
+  d["stagnant_zone"] = k.stagnant_zone;
+  d["n"] = k.n;
+  d["note"] = k.note;
+  return d;
+}
+
+py::dict verdict_dict(const compare::Verdict& v) {
+  py::dict d;
+  d["comparison"] = v.comparison;
+  d["quantity"] = v.quantity;
+  d["cohesion"] = v.cohesion;
+  d["value"] = v.value;
+  d["spread"] = v.spread;
+  d["spread_kind"] = v.spread_kind;
+  d["target"] = v.target;
+  d["lo"] = v.lo;
+  d["hi"] = v.hi;
+  d["tolerance"] = v.tolerance;
+  d["outcome"] = std::string(compare::outcome_name(v.outcome));
+  d["reason"] = v.reason;
+  d["computed"] = v.computed;
+  return d;
+}
+
+/// The slip-line coefficients of the cone with face friction `mu`; none (and `error` set) when
+/// the net cannot be built.
+std::optional<compare::SliplineCoefficients> slipline_of(const wgmalt::Cone& cone, double phi,
+                                                         double mu, std::size_t n, std::string& error) {
+  try {
+    return compare::slipline_coefficients(cone, phi, mu, n);
+  } catch (const ComputeError& e) {
+    error = e.what();
+    return std::nullopt;
+  }
+}
+
+/// The curves as a one-case study, judged as the report of `granpen compare` judges it: the
+/// slip-line nets (smooth, or the face friction `wall_friction`, and the material's mu_og)
+/// beside the closed form, and the verdicts (compare/verdict.hpp).
+void add_verdicts(py::dict& d, const Material& m, const wgmalt::Cone& cone, const wgmalt::Layer& layer,
+                  double c, const compare::Series& dry, const std::optional<compare::Series>& wet,
+                  double fraction, double wall_friction, std::size_t slipline_n,
+                  std::optional<double> grain_diameter) {
+  compare::StudyCase spec;
+  spec.name = "curve";
+  spec.material = m;
+  spec.material.friction_angle = layer.friction_angle;
+  spec.material.density = layer.density;
+  spec.material.packing_fraction = layer.packing_fraction;
+  spec.cone = cone;
+  spec.wall_friction = wall_friction;
+  spec.grain_diameter = grain_diameter;
+  std::vector<compare::RunResult> runs(1);
+  runs[0].force = dry;
+  runs[0].origin = "dry curve";
+  spec.cohesion = {0.0};
+  if (wet) {
+    compare::RunResult w;
+    w.cohesion = c;
+    w.force = *wet;
+    w.origin = "wet curve";
+    runs.push_back(std::move(w));
+    spec.cohesion.push_back(c);
+  }
+  std::optional<compare::SliplineCoefficients> sl, sl_rough;
+  std::string sl_error, rough_error;
+  if (slipline_n > 0) {
+    sl = slipline_of(cone, layer.friction_angle, wall_friction, slipline_n, sl_error);
+    sl_rough = sl;
+    rough_error = sl_error;
+    if (m.friction_pw != wall_friction)
+      sl_rough = slipline_of(cone, layer.friction_angle, m.friction_pw, slipline_n, rough_error);
+  }
+  compare::StudyResult res;
+  res.study.name = "python";
+  res.study.window_fraction = fraction;
+  res.study.slipline_n = slipline_n;
+  compare::CaseResult cr = compare::analyse_case(spec, std::move(runs), fraction, sl, sl_rough);
+  cr.slipline_error = sl_error;
+  cr.rough_wall_friction = m.friction_pw;
+  cr.slipline_rough_error = rough_error;
+  d["slipline"] = sl ? py::object(slipline_dict(*sl)) : py::object(py::none());
+  d["slipline_error"] = sl_error;
+  d["slipline_rough"] = sl_rough ? py::object(slipline_dict(*sl_rough)) : py::object(py::none());
+  d["d_ts_slipline"] = optional_mean_sd(cr.d_ts_slipline);
+  d["d_ts_slipline_rough"] = optional_mean_sd(cr.d_ts_slipline_rough);
+  d["d_lb_slipline"] = wet ? optional_mean_sd(cr.runs[1].d_lb_slipline) : py::object(py::none());
+  d["d_lb_slipline_rough"] = wet ? optional_mean_sd(cr.runs[1].d_lb_slipline_rough) : py::object(py::none());
+  res.cases.push_back(std::move(cr));
+  const std::vector<compare::Verdict> verdicts = compare::study_verdicts(res);
+  py::list vs;
+  for (const auto& v : verdicts) vs.append(verdict_dict(v));
+  d["verdicts"] = vs;
+  d["verdict"] = compare::verdict_summary(verdicts);
+}
+
 py::dict compare_curves(const py::object& depth, const py::object& force, const LayerArgs& la,
                         const py::object& half_angle, const py::object& radius,
                         const py::object& cohesion, const py::object& dry_depth,
-                        const py::object& dry_force, double fraction) {
+                        const py::object& dry_force, double fraction, const py::object& wall_friction_arg,
+                        long long slipline_n, const py::object& grain_diameter_arg) {
+  if (slipline_n != 0 && (slipline_n < 4 || slipline_n > 2000))
+    throw InputError("slipline_n = " + std::to_string(slipline_n) + " must be 0 (no slip-line net) or in [4, 2000]");
+  const double wall_friction = wall_friction_arg.is_none() ? 0.0 : quantity(wall_friction_arg, Dimension::kDimensionless, "wall_friction");
+  require_in_range("wall_friction", wall_friction, Range::closed(0.0, 1.0));
+  std::optional<double> grain_diameter;
+  if (!grain_diameter_arg.is_none()) {
+    grain_diameter = quantity(grain_diameter_arg, Dimension::kLength, "grain_diameter");
+    require_in_range("grain_diameter", *grain_diameter, Range::positive(), 1e3, "mm");
+  }
   require_in_range("fraction", fraction, Range::open_closed(0.0, 1.0));
   const Material m = material_of(la);
   const wgmalt::Cone cone = cone_of(half_angle, radius);
@@ -650,6 +767,8 @@ py::dict compare_curves(const py::object& depth, const py::object& force, const 
   } else {
     d["d_lb"] = py::none();
   }
+  add_verdicts(d, m, cone, layer, c, dry, have_dry ? std::optional<compare::Series>(curve) : std::nullopt,
+               fraction, wall_friction, static_cast<std::size_t>(slipline_n), grain_diameter);
   return d;
 }
 
@@ -763,10 +882,12 @@ PYBIND11_MODULE(granpen, m) {
       [](py::object depth, py::object force, py::object material, py::object half_angle,
          py::object radius, py::object cohesion, py::object dry_depth, py::object dry_force,
          double fraction, py::object friction_angle, py::object density,
-         py::object packing_fraction, py::object gravity) {
+         py::object packing_fraction, py::object gravity, py::object wall_friction,
+         long long slipline_n, py::object grain_diameter) {
         return compare_curves(depth, force,
                               layer_args(material, friction_angle, density, packing_fraction, gravity),
-                              half_angle, radius, cohesion, dry_depth, dry_force, fraction);
+                              half_angle, radius, cohesion, dry_depth, dry_force, fraction,
+                              wall_friction, slipline_n, grain_diameter);
       },
       py::kw_only(), py::arg("depth"), py::arg("force"), py::arg("material") = py::none(),
       py::arg("half_angle") = py::none(), py::arg("radius") = py::none(),
@@ -774,8 +895,15 @@ PYBIND11_MODULE(granpen, m) {
       py::arg("dry_force") = py::none(), py::arg("fraction") = granpen::compare::kPaperWindowFraction,
       py::arg("friction_angle") = py::none(), py::arg("density") = py::none(),
       py::arg("packing_fraction") = py::none(), py::arg("gravity") = py::none(),
+      py::arg("wall_friction") = py::none(), py::arg("slipline_n") = 60,
+      py::arg("grain_diameter") = py::none(),
       "The paper's ratios on an in-memory force-depth curve (depth [m], force [N]) over its last "
       "`fraction`: d_malt (Eq. 7) and d_ts (Eq. 9) as {mean, sd, count}, and a power-law fit. "
       "With cohesion > 0 the curve is the wet one and dry_depth/dry_force the dry one: d_lb "
-      "(Eq. 14) of F_C = F_wet - F_dry is added.");
+      "(Eq. 14) of F_C = F_wet - F_dry is added. Beside the closed form, the slip-line net of "
+      "the cone (refinement slipline_n, 0: none; face friction wall_friction, and the material's "
+      "mu_og): slipline, d_ts_slipline, d_lb_slipline (and *_rough); and the verdicts of "
+      "`granpen compare`'s report: verdicts (comparison, quantity, value, spread, lo, hi, "
+      "outcome 'agree'/'disagree'/'inconclusive', reason) and the one-line verdict. "
+      "grain_diameter [m] lets the verdicts check the scale R/d (the paper's g is used there).");
 }
