@@ -1,6 +1,7 @@
 // `granpen run`, the README's main job: the closed-form table and files stay as they were; the
 // full job adds the slip-line field, the short DEM run and the report (about a minute).
 #include <filesystem>
+#include <regex>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -41,6 +42,21 @@ TEST(RunCli, FullJobWritesFieldDemAndReport) {
   EXPECT_GT(j["cases"][0]["D_TS"]["mean"].get<double>(), 0.0);
   EXPECT_GT(runs[1]["D_LB"]["mean"].get<double>(), 0.0);
   EXPECT_THAT(read_text_file(out / "report/report.html"), HasSubstr("<svg"));
+  // Standard error is a pipe here: plain progress lines, with the share of all the study's
+  // penetration steps and the time left for them, rising to 100 %.
+  const std::regex progress(R"(granpen run: .* \| DEM run (\d) of 2, all runs (\d+\.\d) %, ETA (.*))");
+  double last = -1.0;
+  std::size_t lines = 0, with_eta = 0;
+  for (auto it = std::sregex_iterator(r.output.begin(), r.output.end(), progress); it != std::sregex_iterator(); ++it) {
+    const double pct = std::stod((*it)[2].str());
+    EXPECT_GE(pct, last) << it->str();
+    last = pct;
+    ++lines;
+    with_eta += (*it)[3].str().find("after the first") == std::string::npos;
+  }
+  EXPECT_GE(lines, 2u) << r.output;
+  EXPECT_GE(with_eta, 1u) << r.output;
+  EXPECT_EQ(r.output.find('\r'), std::string::npos);
   // A second run reuses the layer and both DEM runs.
   const auto again = run_granpen("run --threads 1", dir);
   ASSERT_EQ(again.exit_code, 0) << again.output;
