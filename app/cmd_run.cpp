@@ -104,11 +104,12 @@ struct RunOptions {
   std::string study;  // empty: the embedded default
   std::string out_dir = "granpen-run";
   bool model_only = false;
+  bool quiet = false;
   int threads = 0;
 };
 
 void slipline_step(const ModelJob& job, const std::filesystem::path& out, const std::string& prefix,
-                   OutputSet& outputs) {
+                   OutputSet& outputs, std::ostream& say) {
   slipline::Problem p;
   p.geometry = slipline::Geometry::kCone;
   p.half_angle = job.cone.half_angle;
@@ -129,7 +130,7 @@ void slipline_step(const ModelJob& job, const std::filesystem::path& out, const 
   const slipline::Solution sol = slipline::solve(p);
   const auto vtu = out / (prefix + "slipline_field.vtu");
   outputs.write(vtu, mesh::to_vtu(slipline::triangulate(sol).mesh(), slipline::node_fields(sol)));
-  std::cout << "  cone at full burial (R_p = R), C' = " << p.cohesion << " Pa"
+  say << "  cone at full burial (R_p = R), C' = " << p.cohesion << " Pa"
             << (p.surcharge > 0.0 ? " (self-weight net, surcharge q = " + format_number(p.surcharge) + " Pa)"
                                   : std::string())
             << ": force " << sol.force
@@ -164,6 +165,9 @@ std::string describe(const Material& m, const wgmalt::Cone& cone, double cohesio
 }
 
 int run(const RunOptions& o) {
+  // --quiet: nothing on standard output on success (errors still go to standard error)
+  std::ostream null_out(nullptr);
+  std::ostream& say = o.quiet ? null_out : std::cout;
   const auto t0 = std::chrono::steady_clock::now();
   const std::filesystem::path out(o.out_dir);
   const int threads = resolve_threads(o.threads);
@@ -201,15 +205,15 @@ int run(const RunOptions& o) {
                       "case " + c.name + " (" + describe(c.material, c.cone, cmax) + ")", prefix});
     }
   }
-  std::cout << "granpen run: "
+  say << "granpen run: "
             << (user_study ? "study '" + user_study->name + "' (" + o.study + "), " +
                                  std::to_string(jobs.size()) + " case(s)"
                            : jobs.front().label)
             << "\n";
-  std::cout << "[1/4] closed form (WG-MALT, Eq. 11)\n";
+  say << "[1/4] closed form (WG-MALT, Eq. 11)\n";
   for (const auto& j : jobs) {
-    if (user_study) std::cout << "  " << j.label << "\n";
-    run_model_job(j.job, std::cout, outputs);
+    if (user_study) say << "  " << j.label << "\n";
+    run_model_job(j.job, say, outputs);
   }
   if (o.model_only) {
     outputs.commit();
@@ -217,21 +221,21 @@ int run(const RunOptions& o) {
     return kExitOk;
   }
 
-  std::cout << "[2/4] slip-line field\n";
+  say << "[2/4] slip-line field\n";
   for (const auto& j : jobs) {
     try {
-      slipline_step(j.job, out, j.prefix, outputs);
+      slipline_step(j.job, out, j.prefix, outputs, say);
     } catch (const ComputeError& e) {
-      std::cout << "  no slip-line field: " << e.what() << "\n";
+      say << "  no slip-line field: " << e.what() << "\n";
     }
   }
 
   compare::Study study;
   if (user_study) {
-    std::cout << "[3/4] reference forces of the study's cases\n";
+    say << "[3/4] reference forces of the study's cases\n";
     study = *user_study;
   } else {
-    std::cout << "[3/4] DEM reference: scaled ANGULAR cone (Theta = 30 deg, R = 8 mm, grains x 1.2), "
+    say << "[3/4] DEM reference: scaled ANGULAR cone (Theta = 30 deg, R = 8 mm, grains x 1.2), "
                  "dry and C = 2.1 kPa\n";
     // The study reads these at once: written now (the embedded default has no user input).
     create_folder(out / "inputs", "--out-dir");
@@ -244,25 +248,25 @@ int run(const RunOptions& o) {
   ctl.threads = threads;
   ctl.stop_requested = [] { return stop_requested(); };
   install_stop_handlers();
-  const StudyDisplay display(ctl, "granpen run", false);
+  const StudyDisplay display(ctl, "granpen run", o.quiet);
   const auto finished = run_until_stopped("granpen run", [&] { return compare::run_study(study, ctl); });
   display.finish();
   if (!finished) return stop_exit_code();
   const compare::StudyResult& result = *finished;
 
-  std::cout << "[4/4] report\n";
+  say << "[4/4] report\n";
   const compare::ReportFiles files =
       compare::write_reports(result, outputs.folder(out / "report"), {}, outputs);
   outputs.commit();
   folder.keep();
   for (const auto& c : result.cases) {
     const std::string lead = result.cases.size() > 1 ? "  " + c.spec.name + ": " : "  ";
-    if (c.d_ts) std::cout << lead << "D_TS = " << c.d_ts->mean << " +- " << c.d_ts->sd << "\n";
+    if (c.d_ts) say << lead << "D_TS = " << c.d_ts->mean << " +- " << c.d_ts->sd << "\n";
     if (c.runs.size() > 1 && c.runs[1].d_lb)
-      std::cout << lead << "D_LB = " << c.runs[1].d_lb->mean << " +- " << c.runs[1].d_lb->sd
+      say << lead << "D_LB = " << c.runs[1].d_lb->mean << " +- " << c.runs[1].d_lb->sd
                 << " (C = " << c.runs[1].cohesion << " Pa)\n";
   }
-  std::cout << "  report: " << files.html.string() << "\n  summary: " << files.markdown.string()
+  say << "  report: " << files.html.string() << "\n  summary: " << files.markdown.string()
             << "\n  total " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
             << " s\n";
   return kExitOk;
@@ -279,6 +283,7 @@ const Registration reg{"run", 0, [](CLI::App& parent) -> Runner {
   sub->add_option("--out-dir", o->out_dir, "output folder (default granpen-run)");
   sub->add_flag("--model-only", o->model_only, "only the closed-form curve (step 1)");
   sub->add_option("--threads", o->threads, "OpenMP threads of the DEM run (default: all)");
+  sub->add_flag("--quiet", o->quiet, "print nothing on success (no progress, no summary; errors still go to standard error)");
   return [o] { return run(*o); };
 }};
 

@@ -3,6 +3,7 @@
 // 100 %; --quiet prints nothing.
 #include <chrono>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -93,6 +94,52 @@ TEST(ProgressCli, BadIntervalWarnsAndUsesTheDefault) {
   const Timed t = penetrate(dir, "GRANPEN_PROGRESS_INTERVAL=often", "--depth 0.5mm");
   ASSERT_EQ(t.r.exit_code, 0) << t.r.output << t.err;
   EXPECT_THAT(t.err, HasSubstr("GRANPEN_PROGRESS_INTERVAL = 'often' is not a number of seconds"));
+}
+
+// A study of the tiny DEM case, dry and wet: two penetrations on one layer.
+std::filesystem::path tiny_study(const std::filesystem::path& dir) {
+  write_file_atomic(dir / "tiny_study.toml",
+                    "[study]\nname = \"tiny\"\nslipline_n = 20\n[cases.t30]\nmaterial = \"spherical\"\n"
+                    "half_angle = \"30 deg\"\nradius = \"5 mm\"\ncohesion = [\"0 Pa\", \"9.6 Pa\"]\n"
+                    "dem_case = \"" TINY_CASE "\"\n");
+  return dir / "tiny_study.toml";
+}
+
+TEST(ProgressCli, CompareShowsEveryRunAndTheOverallEta) {
+  const auto dir = scratch_dir("progress_compare");
+  const auto study = tiny_study(dir);
+  const CliResult r = run_shell("cd '" + dir.string() + "' && GRANPEN_PROGRESS_INTERVAL=0.2 '" GRANPEN_EXE
+                                "' compare '" + study.string() + "' --out-dir out --threads 1 --no-plots 2> err.txt");
+  const std::string err = read_text_file(dir / "err.txt");
+  ASSERT_EQ(r.exit_code, 0) << r.output << err;
+  const std::regex line(R"(granpen compare: (.*) \| DEM run (\d) of 2, all runs (\d+\.\d) %, ETA (.*))");
+  double last = -1.0;
+  std::set<std::string> runs;
+  for (const auto& l : lines_of(err)) {
+    std::smatch m;
+    ASSERT_TRUE(std::regex_match(l, m, line)) << l;
+    const double pct = std::stod(m[3].str());
+    EXPECT_GE(pct, last) << err;
+    last = pct;
+    runs.insert(m[2].str());
+  }
+  EXPECT_TRUE(runs.count("2")) << err;  // the second penetration reported too
+  EXPECT_GT(last, 50.0) << err;
+  EXPECT_THAT(err, HasSubstr("t30_C9.6 penetrate: "));
+  EXPECT_THAT(r.output, HasSubstr("report: "));  // the messages stay on standard output
+}
+
+TEST(ProgressCli, QuietStudiesPrintNothing) {
+  const auto dir = scratch_dir("progress_compare_quiet");
+  const auto study = tiny_study(dir);
+  const CliResult c = run_granpen("compare '" + study.string() + "' --out-dir out --threads 1 --no-plots --quiet", dir,
+                                  "export GRANPEN_PROGRESS_INTERVAL=0.2");
+  EXPECT_EQ(c.exit_code, 0) << c.output;
+  EXPECT_EQ(c.output, "");
+  const CliResult r = run_granpen("run --model-only --quiet --out-dir run", dir);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output, "");
+  EXPECT_TRUE(std::filesystem::exists(dir / "run" / "wg_malt_curve.csv"));
 }
 
 }  // namespace
