@@ -18,6 +18,7 @@
 #include "app/options.hpp"
 #include "app/stop_signal.hpp"
 #include "app/threads.hpp"
+#include "core/params.hpp"
 #include "core/error.hpp"
 #include "core/output.hpp"
 #include "dem/case.hpp"
@@ -29,7 +30,8 @@ namespace granpen::app {
 namespace {
 
 const ParamSpec kDepth{"stop_depth", "stop depth", Dimension::kLength, "mm", Range::positive(),
-                       std::nullopt, "stop at this tip depth below the free surface"};
+                       std::nullopt, "stop at this tip depth below the free surface",
+    usual::kConeSize};
 
 struct DemOptions {
   std::string case_file, layer, out = ".", resume, dump, snapshot_depths;

@@ -8,6 +8,7 @@
 
 #include "app/cmd_dem_export.hpp"
 #include "app/options.hpp"
+#include "core/params.hpp"
 #include "core/output.hpp"
 #include "core/error.hpp"
 #include "dem/case.hpp"
@@ -17,7 +18,8 @@ namespace granpen::app {
 namespace {
 
 const ParamSpec kStopDepth{"stop_depth", "stop depth", Dimension::kLength, "mm", Range::positive(),
-                           std::nullopt, "stop at this tip depth below the free surface"};
+                           std::nullopt, "stop at this tip depth below the free surface",
+    usual::kConeSize};
 
 struct ExportOptions {
   std::string case_file, dir;

@@ -17,7 +17,9 @@
 
 #include "app/command.hpp"
 #include "app/options.hpp"
+#include "core/params.hpp"
 #include "core/citations.hpp"
+#include "core/input_units.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/output.hpp"
@@ -33,43 +35,56 @@ namespace {
 constexpr double kMaxPhi = 60.0 * kDegree;
 
 const ParamSpec kE{"youngs_modulus", "Young's modulus E", Dimension::kPressure, "Pa",
-                   Range::positive(), std::nullopt, "elastic modulus of the layer"};
+                   Range::positive(), std::nullopt, "elastic modulus of the layer",
+    usual::kModulus};
 const ParamSpec kNu{"poisson_ratio", "Poisson ratio nu", Dimension::kDimensionless, "",
                     Range::open(-1.0, 0.5), 0.3, "Poisson ratio"};
 const ParamSpec kC{"cohesion", "cohesion c", Dimension::kPressure, "Pa", Range::non_negative(),
-                   0.0, "cohesion c"};
+                   0.0, "cohesion c",
+    usual::kStress};
 const ParamSpec kPhiSpec{"phi", "friction angle phi", Dimension::kAngle, "deg",
                          Range::closed_open(0.0, kMaxPhi), std::nullopt,
-                         "internal friction angle (0: Tresca)"};
+                         "internal friction angle (0: Tresca)",
+    usual::kFrictionAngle};
 const ParamSpec kPsi{"psi", "dilation angle psi", Dimension::kAngle, "deg",
                      Range::closed_open(0.0, kMaxPhi), std::nullopt,
-                     "dilation angle (default phi: associated flow)"};
+                     "dilation angle (default phi: associated flow)",
+    usual::kFrictionAngle};
 const ParamSpec kQ{"surcharge", "surcharge q", Dimension::kPressure, "Pa", Range::non_negative(),
-                   0.0, "pressure on the free surface"};
+                   0.0, "pressure on the free surface",
+    usual::kStress};
 const ParamSpec kGamma{"unit_weight", "unit weight gamma", Dimension::kUnitWeight, "N/m3",
-                       Range::non_negative(), 0.0, "unit weight of the layer"};
+                       Range::non_negative(), 0.0, "unit weight of the layer",
+    usual::kUnitWeight};
 const ParamSpec kK0{"k0", "earth pressure coefficient K0", Dimension::kDimensionless, "",
                     Range::open(0.0, 5.0), std::nullopt, "in-situ K0 (default 1 - sin phi)"};
 const ParamSpec kRadius{"radius", "radius a", Dimension::kLength, "m", Range::positive(),
-                        std::nullopt, "punch radius, or strip half-width"};
+                        std::nullopt, "punch radius, or strip half-width",
+    usual::kFootingSize};
 const ParamSpec kExtentR{"extent_r", "mesh extent in r", Dimension::kLength, "m",
-                         Range::positive(), std::nullopt, "side boundary r = R (default 5 a)"};
+                         Range::positive(), std::nullopt, "side boundary r = R (default 5 a)",
+    usual::kFootingSize};
 const ParamSpec kExtentZ{"extent_z", "mesh depth", Dimension::kLength, "m", Range::positive(),
-                         std::nullopt, "bottom boundary z = -H (default 4 a)"};
+                         std::nullopt, "bottom boundary z = -H (default 4 a)",
+    usual::kFootingSize};
 const ParamSpec kHEdge{"h_edge", "element size at the edge", Dimension::kLength, "m",
-                       Range::positive(), std::nullopt, "element size at the punch edge (default a/25)"};
+                       Range::positive(), std::nullopt, "element size at the punch edge (default a/25)",
+    usual::kFootingSize};
 const ParamSpec kHFar{"h_far", "largest element size", Dimension::kLength, "m",
-                      Range::positive(), std::nullopt, "largest element size (default 0.8 a)"};
+                      Range::positive(), std::nullopt, "largest element size (default 0.8 a)",
+    usual::kFootingSize};
 const ParamSpec kGrowth{"growth", "element size growth", Dimension::kDimensionless, "",
                         Range::closed(0.0, 2.0), 0.25, "size growth per unit distance from the edge"};
 const ParamSpec kHalfAngle{"half_angle", "cone half-angle Theta", Dimension::kAngle, "deg",
                            Range::closed(5.0 * kDegree, 89.0 * kDegree), std::nullopt,
-                           "pre-embedded cone of this half-angle (default: flat punch)"};
+                           "pre-embedded cone of this half-angle (default: flat punch)",
+    usual::kConeAngle};
 const ParamSpec kWallFriction{"wall_friction", "wall friction mu = tan(delta)",
                               Dimension::kDimensionless, "", Range::closed(0.0, 1.0), 0.0,
                               "Coulomb friction on the cone face (full sliding)"};
 const ParamSpec kSettlement{"displacement", "final settlement", Dimension::kLength, "m",
-                            Range::positive(), std::nullopt, "final punch settlement (default 0.05 a)"};
+                            Range::positive(), std::nullopt, "final punch settlement (default 0.05 a)",
+    usual::kFootingSize};
 
 struct FemOptions {
   std::string case_file, symmetry, base;
@@ -225,6 +240,7 @@ int run(FemOptions o) {
   const double c = problem.material.cohesion, q = problem.surcharge;
   nlohmann::json js;
   js["version"] = kVersion;
+  js["input_units"] = input_units_json();
   js["description"] = o.description;
   const bool cone = problem.mesh.cone_half_angle > 0.0;
   js["geometry"] = cone ? (strip ? "wedge" : "cone") : (strip ? "strip" : "circle");

@@ -11,7 +11,9 @@
 
 #include "app/command.hpp"
 #include "app/options.hpp"
+#include "core/params.hpp"
 #include "core/citations.hpp"
+#include "core/input_units.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/memory.hpp"
@@ -39,19 +41,25 @@ constexpr int kFrozenEtaPoints = 11;
 
 const ParamSpec kPhi{"phi", "friction angle phi", Dimension::kAngle, "deg",
                      Range::closed_open(0.0, kMaxPhi), std::nullopt,
-                     "internal friction angle (0: Tresca)"};
+                     "internal friction angle (0: Tresca)",
+    usual::kFrictionAngle};
 const ParamSpec kCohesionSpec{"cohesion", "cohesion c", Dimension::kPressure, "Pa",
-                              Range::non_negative(), 0.0, "cohesion c (C')"};
+                              Range::non_negative(), 0.0, "cohesion c (C')",
+    usual::kStress};
 const ParamSpec kSurcharge{"surcharge", "surcharge q", Dimension::kPressure, "Pa",
-                           Range::non_negative(), 0.0, "uniform pressure on the free surface"};
+                           Range::non_negative(), 0.0, "uniform pressure on the free surface",
+    usual::kStress};
 const ParamSpec kUnitWeight{"unit_weight", "unit weight gamma", Dimension::kUnitWeight, "N/m3",
-                            Range::non_negative(), 0.0, "unit weight of the layer"};
+                            Range::non_negative(), 0.0, "unit weight of the layer",
+    usual::kUnitWeight};
 const ParamSpec kRadiusSpec{"radius", "radius a", Dimension::kLength, "m", Range::positive(),
                             std::nullopt,
-                            "punch radius a, strip half-width b (B = 2b), cone radius at the surface"};
+                            "punch radius a, strip half-width b (B = 2b), cone radius at the surface",
+    usual::kFootingSize};
 const ParamSpec kHalfAngleSpec{"half_angle", "cone half-angle Theta", Dimension::kAngle, "deg",
                                Range::open(0.0, kRightAngle), std::nullopt,
-                               "cone half-angle at the tip (cone only)"};
+                               "cone half-angle at the tip (cone only)",
+    usual::kConeAngle};
 const ParamSpec kWallFriction{"wall_friction", "wall friction tan(delta)",
                               Dimension::kDimensionless, "", Range::non_negative(), 0.0,
                               "intruder-grain friction coefficient mu_og = tan(delta) (cone only)"};
@@ -197,6 +205,7 @@ int run(FieldOptions o) {
   const bool strip = problem.geometry == slipline::Geometry::kStrip;
   nlohmann::json js;
   js["version"] = kVersion;
+  js["input_units"] = input_units_json();
   std::vector<std::string_view> cites{"sokolovskii1965", "prandtl1920", "reissner1924"};
   if (!strip) cites.push_back("shield1955");
   if (problem.base == slipline::Base::kRough) cites.push_back("martin2005");

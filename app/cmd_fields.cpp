@@ -12,6 +12,7 @@
 #include "app/command.hpp"
 #include "app/options.hpp"
 #include "compare/fields.hpp"
+#include "core/params.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/output.hpp"
@@ -24,21 +25,27 @@ namespace {
 constexpr double kMaxPhi = 60.0 * kDegree;
 
 const ParamSpec kWidth{"width", "coarse-graining width w", Dimension::kLength, "mm", Range::positive(),
-                       std::nullopt, "standard deviation of the Gaussian (default: one mean grain diameter)"};
+                       std::nullopt, "standard deviation of the Gaussian (default: one mean grain diameter)",
+    usual::kGrainSize};
 const ParamSpec kPhi{"phi", "friction angle phi", Dimension::kAngle, "deg", Range::closed_open(0.0, kMaxPhi),
-                     std::nullopt, "friction angle of the slip-line field (default: the snapshot's material)"};
+                     std::nullopt, "friction angle of the slip-line field (default: the snapshot's material)",
+    usual::kFrictionAngle};
 const ParamSpec kWallFriction{"wall_friction", "wall friction tan(delta)", Dimension::kDimensionless, "",
                               Range::non_negative(), std::nullopt, "mu_og on the cone face (default: the snapshot's)"};
 const ParamSpec kCohesion{"cohesion", "cohesion c", Dimension::kPressure, "Pa", Range::non_negative(), 0.0,
-                          "cohesion C' of the slip-line field (default 0)"};
+                          "cohesion C' of the slip-line field (default 0)",
+    usual::kStress};
 const ParamSpec kSurcharge{"surcharge", "surcharge q", Dimension::kPressure, "Pa", Range::non_negative(),
-                           std::nullopt, "surface pressure (default: P = f(Theta) rho_g psi g z_p)"};
+                           std::nullopt, "surface pressure (default: P = f(Theta) rho_g psi g z_p)",
+    usual::kStress};
 const ParamSpec kUnitWeight{"unit_weight", "unit weight gamma", Dimension::kUnitWeight, "N/m3",
-                            Range::non_negative(), std::nullopt, "unit weight (default rho_g psi g)"};
+                            Range::non_negative(), std::nullopt, "unit weight (default rho_g psi g)",
+    usual::kUnitWeight};
 const ParamSpec kPsi{"psi", "packing fraction psi", Dimension::kDimensionless, "", Range::open(0.0, 1.0),
                      std::nullopt, "packing fraction (default: measured in the undisturbed layer)"};
 const ParamSpec kProbe{"surface_probe", "surface probe depth", Dimension::kLength, "mm", Range::positive(),
-                       std::nullopt, "depth of the grid row for the surface extent (default w)"};
+                       std::nullopt, "depth of the grid row for the surface extent (default w)",
+    usual::kConeSize};
 
 struct Options {
   std::string snapshot, out = ".";

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/citations.hpp"
+#include "core/input_units.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/units.hpp"
@@ -99,6 +100,7 @@ void run_model_job(const ModelJob& job, std::ostream& out, OutputSet& outputs) {
     j["F_wet_at_depth_max_N"] = table.columns[6].back();
     j["K_phi_note"] = "K_phi from the reconstructed A(eta, phi) by converged quadrature "
                       "(docs/theory/wg-malt.md), not the printed value";
+    j["input_units"] = input_units_json();
     j["citations"] = citations_json({"iikawa2024", "kang2018", "reissner1924"});
     outputs.write(*job.json_path, j.dump(2) + "\n");
     out << "  summary written to " << job.json_path->string() << "\n";

@@ -1,6 +1,7 @@
 #pragma once
-// Command-line options that carry physical quantities: the value may have a unit suffix
-// ("28.6mm", "30deg"), is converted to SI once and checked against the parameter's declared range.
+// Command-line options that carry physical quantities: the value needs a unit ("28.6mm",
+// "30deg"; a bare 0 or a dimensionless number needs none), is converted to SI once and checked
+// against the parameter's declared range (core/schema.hpp).
 #include <optional>
 #include <string>
 
@@ -15,7 +16,9 @@ namespace granpen::app {
 inline CLI::Option* add_quantity(CLI::App* sub, const std::string& flag,
                                  std::optional<double>& target, const ParamSpec& spec) {
   return sub->add_option_function<std::string>(
-      flag, [&target, spec](const std::string& text) { target = spec.parse(text); },
+      flag, [&target, spec, flag](const std::string& text) {
+        target = spec.parse(text, ValueSite::flag(flag, spec.key));
+      },
       spec.help_line());
 }
 

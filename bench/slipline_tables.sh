@@ -19,20 +19,20 @@ run() {  # label, args...
 echo "Validation (n = $N; value = N_c, N_q or N_gamma as labelled; Richardson from n, 2n, 4n)"
 echo "| case | granpen | Richardson | order | folded |"
 echo "|---|---|---|---|---|"
-run "strip smooth Tresca N_c" --geometry strip --phi 0 --cohesion 1 --radius 1 --n "$N"
-run "strip rough Tresca N_c" --geometry strip --base rough --phi 0 --cohesion 1 --radius 1 --n "$N"
-run "strip smooth phi=30 N_q" --geometry strip --phi 30deg --surcharge 1 --radius 1 --n "$N"
-run "circle smooth Tresca N_c" --geometry circle --phi 0 --cohesion 1 --radius 1 --n "$N" --convergence
-run "circle rough Tresca N_c" --geometry circle --base rough --phi 0 --cohesion 1 --radius 1 --n "$N" --convergence
-run "strip rough phi=30 lambda=1 (q=1, gamma B=1) N_gamma(lambda)" --geometry strip --base rough --phi 30deg --surcharge 1 --unit-weight 0.5 --radius 1 --n "$N" --convergence
+run "strip smooth Tresca N_c" --geometry strip --phi 0 --cohesion 1Pa --radius 1m --n "$N"
+run "strip rough Tresca N_c" --geometry strip --base rough --phi 0 --cohesion 1Pa --radius 1m --n "$N"
+run "strip smooth phi=30 N_q" --geometry strip --phi 30deg --surcharge 1Pa --radius 1m --n "$N"
+run "circle smooth Tresca N_c" --geometry circle --phi 0 --cohesion 1Pa --radius 1m --n "$N" --convergence
+run "circle rough Tresca N_c" --geometry circle --base rough --phi 0 --cohesion 1Pa --radius 1m --n "$N" --convergence
+run "strip rough phi=30 lambda=1 (q=1, gamma B=1) N_gamma(lambda)" --geometry strip --base rough --phi 30deg --surcharge 1Pa --unit-weight 0.5N/m3 --radius 1m --n "$N" --convergence
 for phi in 10 20 30; do
-  run "circle smooth phi=$phi N_q" --geometry circle --phi ${phi}deg --surcharge 1 --radius 1 --n "$N" --convergence
-  run "circle rough phi=$phi N_q" --geometry circle --base rough --phi ${phi}deg --surcharge 1 --radius 1 --n "$N" --convergence
+  run "circle smooth phi=$phi N_q" --geometry circle --phi ${phi}deg --surcharge 1Pa --radius 1m --n "$N" --convergence
+  run "circle rough phi=$phi N_q" --geometry circle --base rough --phi ${phi}deg --surcharge 1Pa --radius 1m --n "$N" --convergence
 done
 for phi in 20 30; do
   for geo in strip circle; do
     for base in smooth rough; do
-      run "$geo $base phi=$phi N_gamma (lambda->0)" --geometry $geo --base $base --phi ${phi}deg --unit-weight 1 --radius 0.5 --n "$N"
+      run "$geo $base phi=$phi N_gamma (lambda->0)" --geometry $geo --base $base --phi ${phi}deg --unit-weight 1N/m3 --radius 0.5m --n "$N"
     done
   done
 done
@@ -43,8 +43,8 @@ echo "|---|---|---|---|---|---|---|---|---|---|---|"
 for mat in "SPHERICAL 21 0.27" "ANGULAR 30 0.30"; do
   set -- $mat
   for th in 15 30 45 60 75; do
-    "$G" field --geometry cone --half-angle ${th}deg --wall-friction $3 --phi ${2}deg --surcharge 1 \
-      --radius 1 --n "$N" --convergence --json "$tmp/c.json" > /dev/null 2>&1
+    "$G" field --geometry cone --half-angle ${th}deg --wall-friction $3 --phi ${2}deg --surcharge 1Pa \
+      --radius 1m --n "$N" --convergence --json "$tmp/c.json" > /dev/null 2>&1
     get "$tmp/c.json" "'| $1 | $2 | $3 | $th | %s | %.3f | %.3f | %.3f | %.3f | %.3f | %s |' % ('stagnant cone' if d['rigid_zone'] else 'cone face', d['convergence']['richardson_Pa'], d['wgmalt_link']['K_phi_closed_form'], d['convergence']['richardson_Pa']/d['wgmalt_link']['K_phi_closed_form'], (d['convergence']['richardson_Pa']-1)/__import__('math').tan($2*__import__('math').pi/180), d['wgmalt_link']['K_c_closed_form'], 'yes' if d['folded'] or d['convergence']['folded'] else 'no')"
   done
 done

@@ -9,6 +9,7 @@
 
 #include "compare/coarse_grain.hpp"
 #include "core/citations.hpp"
+#include "core/input_units.hpp"
 #include "core/error.hpp"
 #include "core/units.hpp"
 #include "core/version.hpp"
@@ -371,6 +372,7 @@ FieldsResult side_by_side(const dem::Snapshot& s, const FieldsOptions& o) {
   cites.push_back({{"key", "weinhart2012"}, {"ref", "Weinhart, Thornton, Luding & Bokhove (2012), Granular Matter 14:289"}});
   cites.push_back({{"key", "abramowitz1964"}, {"ref", "Abramowitz & Stegun (1964), 9.8"}});
   js["citations"] = cites;
+  js["input_units"] = input_units_json();
   return res;
 }
 

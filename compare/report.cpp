@@ -12,6 +12,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/citations.hpp"
+#include "core/input_units.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/units.hpp"
@@ -453,6 +454,7 @@ std::vector<std::string_view> report_citations(const StudyResult& r) {
 nlohmann::json study_json(const StudyResult& r) {
   nlohmann::json j;
   j["version"] = kVersion;
+  j["input_units"] = input_units_json();
   j["citations"] = citations_json(report_citations(r));
   j["study"] = {{"name", r.study.name}, {"title", r.study.title}, {"source", r.study.source.string()},
                 {"window_fraction", r.study.window_fraction}, {"slipline_n", r.study.slipline_n},

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/params.hpp"
 #include "core/error.hpp"
 #include "core/input_file.hpp"
 #include "core/output.hpp"
@@ -23,18 +24,22 @@ const ParamSpec kSliplineN{"slipline_n", "slip-line refinement n", Dimension::kD
                            Range::closed(4.0, kMaxSliplineN), kDefaultSliplineN,
                            "alpha-lines of the slip-line nets"};
 const ParamSpec kHalfAngle{"half_angle", "cone half-angle Theta", Dimension::kAngle, "deg",
-                           Range::open(0.0, 90.0 * kDegree), std::nullopt, "cone tip half-angle"};
+                           Range::open(0.0, 90.0 * kDegree), std::nullopt, "cone tip half-angle",
+    usual::kConeAngle};
 const ParamSpec kRadius{"radius", "cone radius R", Dimension::kLength, "mm", Range::positive(),
-                        std::nullopt, "cone base radius"};
+                        std::nullopt, "cone base radius",
+    usual::kConeSize};
 const ParamSpec kCohesion{"cohesion", "attraction stress C", Dimension::kPressure, "Pa",
                           Range::non_negative(), std::nullopt,
-                          "C values; the first must be 0 (default: the material's study values)"};
+                          "C values; the first must be 0 (default: the material's study values)",
+    usual::kStress};
 const ParamSpec kWallFriction{"wall_friction", "cone wall friction tan(delta)",
                               Dimension::kDimensionless, "", Range::non_negative(), 0.0,
                               "friction on the cone face of the slip-line net (0: smooth, as "
                               "the closed form)"};
 const ParamSpec kStopDepth{"stop_depth", "DEM stop depth", Dimension::kLength, "mm",
-                           Range::positive(), std::nullopt, "DEM runs stop at this tip depth"};
+                           Range::positive(), std::nullopt, "DEM runs stop at this tip depth",
+    usual::kConeSize};
 const ParamSpec kPacking{"packing_fraction", "packing fraction psi", Dimension::kDimensionless, "",
                          Range::open(0.0, 0.74), std::nullopt,
                          "psi of the models (default: the material's)"};
@@ -63,7 +68,8 @@ const ParamSpec kContinuumRadius{"continuum_radius", "continuum window radius R_
 const ParamSpec kGrainDiameter{"grain_diameter", "mean grain diameter d", Dimension::kLength, "mm",
                                Range::positive(), std::nullopt,
                                "grain size of reference files, for the R/d check (DEM cases: "
-                               "from the DEM case)"};
+                               "from the DEM case)",
+    usual::kGrainSize};
 
 const ParamSpec kSeeds{"seeds", "packing seeds", Dimension::kDimensionless, "",
                        Range::closed(0.0, 9007199254740992.0), std::nullopt,

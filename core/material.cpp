@@ -16,7 +16,8 @@ const ParamSpec& kFrictionAngle = params::kFrictionAngle;
 const ParamSpec& kPacking = params::kPackingFraction;
 const ParamSpec& kDensity = params::kDensity;
 const ParamSpec kYoung{"youngs_modulus", "Young's modulus E", Dimension::kPressure, "Pa",
-                       Range::positive(), std::nullopt, "particle Young's modulus"};
+                       Range::positive(), std::nullopt, "particle Young's modulus",
+    usual::kModulus};
 const ParamSpec kPoisson{"poisson_ratio", "Poisson ratio nu", Dimension::kDimensionless, "",
                          Range::open(-1.0, 0.5), std::nullopt, "particle Poisson ratio"};
 const ParamSpec kFrictionPP{"friction_pp", "particle-particle friction mu_gg",
@@ -31,16 +32,20 @@ const ParamSpec kRestitution{"restitution", "restitution coefficient e", Dimensi
                              "", Range::open_closed(0.0, 1.0), std::nullopt,
                              "normal coefficient of restitution"};
 const ParamSpec kDiameters{"diameters", "particle diameter", Dimension::kLength, "mm",
-                           Range::positive(), std::nullopt, "particle diameters"};
+                           Range::positive(), std::nullopt, "particle diameters",
+    usual::kGrainSize};
 const ParamSpec kMix{"mix_ratio", "mix ratio", Dimension::kDimensionless, "", Range::positive(),
                      std::nullopt, "number ratio of the diameters"};
 const ParamSpec kIntruderDensity{"intruder_density", "intruder density rho_o", Dimension::kDensity,
-                                 "kg/m3", Range::positive(), std::nullopt, "density of the cone"};
+                                 "kg/m3", Range::positive(), std::nullopt, "density of the cone",
+    usual::kGrainDensity};
 const ParamSpec kTimestep{"timestep", "time step dt", Dimension::kTime, "s", Range::positive(),
-                          std::nullopt, "DEM time step"};
+                          std::nullopt, "DEM time step",
+    usual::kTimeStep};
 const ParamSpec kCohesionStudy{"cohesion_study", "cohesion C", Dimension::kPressure, "Pa",
                                Range::non_negative(), std::nullopt,
-                               "attraction stress parameters C of the study"};
+                               "attraction stress parameters C of the study",
+    usual::kStress};
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(),

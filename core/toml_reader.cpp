@@ -49,20 +49,21 @@ TomlReader TomlReader::section(std::string_view name) const {
 
 bool TomlReader::has(std::string_view key) const { return table_->contains(key); }
 
-double TomlReader::value_to_si(const toml::node& node, const ParamSpec& spec) const {
-  double v = 0.0;
-  if (auto d = node.value_exact<double>()) {
-    v = *d;
-  } else if (auto i = node.value_exact<int64_t>()) {
-    v = static_cast<double>(*i);
-  } else if (auto s = node.value_exact<std::string>()) {
-    v = parse_quantity(*s, spec.dim, std::string(spec.what) + " (" + where(spec.key) + ")");
-  } else {
-    throw InputError(where(spec.key) + " must be a number or a string with a unit");
+double TomlReader::value_to_si(const toml::node& node, const ParamSpec& spec,
+                               std::optional<std::size_t> item) const {
+  std::string index;  // appended: GCC 12 warns falsely (-Wrestrict) on "[" + std::string
+  if (item) index.append("[").append(std::to_string(*item)).append("]");
+  const ValueSite site = ValueSite::file_key(spec.key, where(spec.key),
+                                            prefix_ + std::string(spec.key) + index, source_);
+  std::optional<double> number;
+  if (auto d = node.value_exact<double>()) number = *d;
+  else if (auto i = node.value_exact<int64_t>()) number = static_cast<double>(*i);
+  if (number) {  // a TOML number is bare: only 0 or a dimensionless value may be one
+    const std::string text = format_number(*number);
+    return spec.accept({*number, "", *number}, text, site);
   }
-  require_in_range(std::string(spec.what) + " (" + where(spec.key) + ")", v, spec.range,
-                   spec.shown_scale(), spec.shown_unit);
-  return v;
+  if (auto s = node.value_exact<std::string>()) return spec.parse(*s, site);
+  throw InputError(where(spec.key) + " must be a number or a string with a unit");
 }
 
 std::optional<double> TomlReader::optional_quantity(const ParamSpec& spec) const {
@@ -86,7 +87,7 @@ std::vector<double> TomlReader::quantity_list(const ParamSpec& spec) const {
   const toml::array* arr = node->as_array();
   if (!arr) return {value_to_si(*node, spec)};
   std::vector<double> out;
-  for (const auto& item : *arr) out.push_back(value_to_si(item, spec));
+  for (const auto& item : *arr) out.push_back(value_to_si(item, spec, out.size()));
   if (out.empty()) throw InputError(where(spec.key) + " must not be an empty list");
   return out;
 }

@@ -25,8 +25,9 @@ class TomlReader {
   [[nodiscard]] TomlReader section(std::string_view name) const;
   [[nodiscard]] bool has(std::string_view key) const;
 
-  /// A quantity: a number (SI) or a string with a unit ("28.6 mm"). Uses the spec's default if
-  /// the key is absent; throws if absent without default.
+  /// A quantity: a string with a unit ("28.6 mm"); a TOML number only if it is 0 or the
+  /// quantity is dimensionless (ParamSpec::accept). Uses the spec's default if the key is
+  /// absent; throws if absent without default.
   double quantity(const ParamSpec& spec) const;
   std::optional<double> optional_quantity(const ParamSpec& spec) const;
   /// A list of quantities, each checked against the spec's range.
@@ -55,7 +56,9 @@ class TomlReader {
   TomlReader(std::shared_ptr<toml::table> root, const toml::table* table, std::string source,
              std::string prefix);
   [[nodiscard]] std::string where(std::string_view key) const;
-  [[nodiscard]] double value_to_si(const toml::node& node, const ParamSpec& spec) const;
+  /// `item`: the index in a list (the echo names "diameters[1]").
+  [[nodiscard]] double value_to_si(const toml::node& node, const ParamSpec& spec,
+                                   std::optional<std::size_t> item = std::nullopt) const;
 
   std::shared_ptr<toml::table> root_;
   const toml::table* table_;

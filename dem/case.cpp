@@ -5,6 +5,7 @@
 #include <numbers>
 #include <numeric>
 
+#include "core/params.hpp"
 #include "core/error.hpp"
 #include "core/input_file.hpp"
 #include "core/toml_reader.hpp"
@@ -20,7 +21,8 @@ using D = Dimension;
 
 // ---- [contact]: overrides of the material's contact parameters ---------------------------
 const ParamSpec kYoung{"youngs_modulus", "Young's modulus E", D::kPressure, "Pa", Range::positive(),
-                       std::nullopt, "overrides the material's E (particles, floor, cone)"};
+                       std::nullopt, "overrides the material's E (particles, floor, cone)",
+    usual::kModulus};
 const ParamSpec kPoisson{"poisson_ratio", "Poisson ratio nu", D::kDimensionless, "",
                          Range::open(-1.0, 0.5), std::nullopt, "overrides the material's nu"};
 const ParamSpec kRestitution{"restitution", "restitution coefficient e", D::kDimensionless, "",
@@ -48,7 +50,8 @@ const ParamSpec kEpsd3Damp{"epsd3_damping", "epsd3 rolling damping eta_r", D::kD
                            "epsd3 viscous damping 2 eta_r sqrt(I_r k_r) (LIGGGHTS "
                            "coefficientRollingViscousDamping)"};
 const ParamSpec kCohesion{"cohesion", "attraction stress C", D::kPressure, "Pa",
-                          Range::non_negative(), 0.0, "C of the liquid-bridge bond, Eq. (6)"};
+                          Range::non_negative(), 0.0, "C of the liquid-bridge bond, Eq. (6)",
+    usual::kStress};
 const ParamSpec kBondRange{"bond_range", "bond range Delta x", D::kDimensionless, "",
                            Range::open_closed(0.0, 1.0), 0.1,
                            "bond reach on separation, fraction of the pair's mean diameter (Eq. 6)"};
@@ -58,22 +61,28 @@ const ParamSpec kDiameterScale{"diameter_scale", "diameter scale factor", D::kDi
                                Range::positive(), 1.0,
                                "multiplies every diameter (scaled cases)"};
 const ParamSpec kDiameters{"diameters", "particle diameter", D::kLength, "mm", Range::positive(),
-                           std::nullopt, "overrides the material's diameters (before scaling)"};
+                           std::nullopt, "overrides the material's diameters (before scaling)",
+    usual::kGrainSize};
 const ParamSpec kMix{"mix_ratio", "mix ratio", D::kDimensionless, "", Range::positive(),
                      std::nullopt, "overrides the material's number ratio"};
 const ParamSpec kDensity{"density", "grain density rho_g", D::kDensity, "kg/m3", Range::positive(),
-                         std::nullopt, "overrides the material's density"};
+                         std::nullopt, "overrides the material's density",
+    usual::kGrainDensity};
 
 // ---- [box] ---------------------------------------------------------------------------------
 const ParamSpec kWidthX{"width_x", "box width x", D::kLength, "mm", Range::positive(), std::nullopt,
-                        "periodic box length in x"};
+                        "periodic box length in x",
+    usual::kBoxSize};
 const ParamSpec kWidthY{"width_y", "box width y", D::kLength, "mm", Range::positive(), std::nullopt,
-                        "periodic box length in y (default width_x)"};
+                        "periodic box length in y (default width_x)",
+    usual::kBoxSize};
 const ParamSpec kHeight{"height", "box height", D::kLength, "mm", Range::positive(), std::nullopt,
                         "top of the insertion region (default: layer_height / insert_fraction "
-                        "* target_fraction + a diameter)"};
+                        "* target_fraction + a diameter)",
+    usual::kBoxSize};
 const ParamSpec kLayer{"layer_height", "layer height", D::kLength, "mm", Range::positive(),
-                       std::nullopt, "particles whose centre is above are removed after relaxing"};
+                       std::nullopt, "particles whose centre is above are removed after relaxing",
+    usual::kBoxSize};
 
 // ---- [pack] --------------------------------------------------------------------------------
 const ParamSpec kSeed{"seed", "random seed", D::kDimensionless, "", Range::closed(0.0, 4.0e18), 1.0,
@@ -87,7 +96,8 @@ const ParamSpec kPackChi{"chi", "packing chi", D::kDimensionless, "", Range::non
                          "chi during packing (paper: 0)"};
 const ParamSpec kRestVelocity{"rest_velocity", "rest velocity", D::kVelocity, "mm/s",
                               Range::positive(), 1.0e-3,
-                              "the bed is at rest when the rms particle speed is below this"};
+                              "the bed is at rest when the rms particle speed is below this",
+    usual::kSpeed};
 const ParamSpec kMinRelax{"min_relax_time", "minimum relaxation time", D::kTime, "s",
                           Range::non_negative(), 0.02,
                           "relaxation after the switch to the material and after the trim"};
@@ -99,42 +109,52 @@ const ParamSpec kTargetFraction{"target_fraction", "target packing fraction", D:
 
 // ---- [cone] --------------------------------------------------------------------------------
 const ParamSpec kHalfAngle{"half_angle", "cone half-angle Theta", D::kAngle, "deg",
-                           Range::open(0.0, 90.0 * kDegree), std::nullopt, "half-angle of the cone tip"};
+                           Range::open(0.0, 90.0 * kDegree), std::nullopt, "half-angle of the cone tip",
+    usual::kConeAngle};
 const ParamSpec kRadius{"radius", "cone radius R", D::kLength, "mm", Range::positive(), std::nullopt,
-                        "radius of the cone base"};
+                        "radius of the cone base",
+    usual::kConeSize};
 const ParamSpec kSpeed{"speed", "cone speed", D::kVelocity, "mm/s", Range::positive(), 0.05,
-                       "constant downward speed (paper: 50 mm/s)"};
+                       "constant downward speed (paper: 50 mm/s)",
+    usual::kSpeed};
 const ParamSpec kShaft{"shaft_length", "shaft length", D::kLength, "mm", Range::non_negative(), 0.0,
                        "cylindrical shaft above the rim (0: flat top)"};
 const ParamSpec kGap{"gap", "initial gap", D::kLength, "mm", Range::non_negative(), 5.0e-4,
                      "initial tip height above the free surface"};
 const ParamSpec kStopDepth{"stop_depth", "stop depth", D::kLength, "mm", Range::positive(),
                            std::nullopt, "tip depth below the free surface at which to stop "
-                                         "(default: full burial, R / tan Theta)"};
+                                         "(default: full burial, R / tan Theta)",
+    usual::kConeSize};
 const ParamSpec kConeRelax{"relax_time", "relaxation before penetration", D::kTime, "s",
                            Range::non_negative(), 0.0,
                            "relax the loaded layer this long before the cone moves"};
 
 // ---- [repose] ------------------------------------------------------------------------------
 const ParamSpec kDiskRadius{"disk_radius", "disk radius", D::kLength, "mm", Range::positive(),
-                            std::nullopt, "radius of the disk the pile forms on (Fig. 3)"};
+                            std::nullopt, "radius of the disk the pile forms on (Fig. 3)",
+    usual::kBoxSize};
 const ParamSpec kPourHeight{"pour_height", "pour height", D::kLength, "mm", Range::positive(),
-                            std::nullopt, "top of the pouring column (default 3 disk radii)"};
+                            std::nullopt, "top of the pouring column (default 3 disk radii)",
+    usual::kBoxSize};
 const ParamSpec kPourRadius{"pour_radius", "pour radius", D::kLength, "mm", Range::positive(),
-                            std::nullopt, "radius of the pouring column (default disk radius / 3)"};
+                            std::nullopt, "radius of the pouring column (default disk radius / 3)",
+    usual::kBoxSize};
 const ParamSpec kReposeCount{"particles", "pile particle count", D::kDimensionless, "",
                              Range::closed(10.0, 1.0e8), 3000.0, "particles poured"};
 
 // ---- [run] ---------------------------------------------------------------------------------
 const ParamSpec kTimestep{"timestep", "time step dt", D::kTime, "s", Range::positive(), std::nullopt,
-                          "time step (default: rayleigh_fraction T_R, else the material's dt)"};
+                          "time step (default: rayleigh_fraction T_R, else the material's dt)",
+    usual::kTimeStep};
 const ParamSpec kRayleighFraction{"rayleigh_fraction", "time step / Rayleigh time",
                                   D::kDimensionless, "", Range::open_closed(0.0, 1.0), std::nullopt,
                                   "dt as a fraction of T_R of the smallest particle (Otsubo: 0.2-0.4)"};
 const ParamSpec kGravity{"gravity", "gravity g", D::kAcceleration, "m/s2", Range::non_negative(),
-                         kPaperGravity, "gravitational acceleration along -z"};
+                         kPaperGravity, "gravitational acceleration along -z",
+    usual::kGravity};
 const ParamSpec kSkin{"skin", "neighbour skin", D::kLength, "mm", Range::positive(), std::nullopt,
-                      "neighbour-list skin (default 0.25 mean diameter)"};
+                      "neighbour-list skin (default 0.25 mean diameter)",
+    usual::kGrainSize};
 const ParamSpec kForceInterval{"force_interval", "force output interval", D::kLength, "mm",
                                Range::positive(), 5.0e-5,
                                "cone travel between force rows (force averaged over the interval)"};

@@ -215,10 +215,10 @@ const Case kCases[] = {
     {"model_phi_nan", std::string("model ") + kM + " --friction-angle nan", "friction angle phi"},
     {"model_density_zero", std::string("model ") + kM + " --density 0", "density"},
     {"model_density_inf", std::string("model ") + kM + " --density inf", "density"},
-    {"model_density_huge", std::string("model ") + kM + " --density 1e308 --out c.csv", "rho_g = 1e+308"},
+    {"model_density_huge", std::string("model ") + kM + " --density 1e308kg/m3 --out c.csv", "rho_g = 1e+308"},
     {"model_packing_one", std::string("model ") + kM + " --packing 1", "packing"},
-    {"model_gravity_neg", std::string("model ") + kM + " --gravity -9.8", "gravit"},
-    {"model_gravity_huge", std::string("model ") + kM + " --gravity 1e308 --out c.csv --json s.json", "g = 1e+308"},
+    {"model_gravity_neg", std::string("model ") + kM + " --gravity -9.8m/s2", "gravit"},
+    {"model_gravity_huge", std::string("model ") + kM + " --gravity 1e308m/s2 --out c.csv --json s.json", "g = 1e+308"},
     {"model_half_angle_range", "model --material spherical --half-angle 90deg --radius 1mm", "half-angle Theta = 90 deg"},
     {"model_half_angle_parsecs", "model --material spherical --half-angle '30 parsecs' --radius 1mm", "half-angle Theta"},
     {"model_radius_parsecs", "model --material spherical --half-angle 30deg --radius '28.6 parsecs'", "radius R"},
@@ -226,7 +226,7 @@ const Case kCases[] = {
     {"model_radius_nan", "model --material spherical --half-angle 30deg --radius nan", "radius R"},
     {"model_radius_inf", "model --material spherical --half-angle 30deg --radius inf", "radius R"},
     {"model_cohesion_neg", std::string("model ") + kM + " --cohesion -1Pa", "cohesion C = -1 Pa"},
-    {"model_cohesion_huge", std::string("model ") + kM + " --cohesion 1e308 --out c.csv", "C' = 1e+308"},
+    {"model_cohesion_huge", std::string("model ") + kM + " --cohesion 1e308Pa --out c.csv", "C' = 1e+308"},
     {"model_depth_neg", std::string("model ") + kM + " --depth-max -1mm", "maximum depth"},
     {"model_points_neg", std::string("model ") + kM + " --points -5", "points = -5"},
     {"model_points_huge", std::string("model ") + kM + " --points 1e308", "--points"},
@@ -389,8 +389,11 @@ TEST_P(BadInput, OneLineNamingTheParameterNonZeroExitNoFile) {
   const CliResult r = run_granpen(args, dir);
   EXPECT_NE(r.exit_code, 0) << args << "\n" << r.output;
   EXPECT_GT(r.exit_code, 0) << "killed by a signal or crashed: " << args << "\n" << r.output;
-  std::string first = r.output.substr(0, r.output.find('\n'));
-  std::string rest = r.output.size() > first.size() ? r.output.substr(first.size() + 1) : "";
+  // A value far outside its usual range is used with a warning line first (docs/units.md).
+  std::string out = r.output;
+  while (out.rfind("warning: ", 0) == 0) out.erase(0, out.find('\n') + 1);
+  std::string first = out.substr(0, out.find('\n'));
+  std::string rest = out.size() > first.size() ? out.substr(first.size() + 1) : "";
   EXPECT_THAT(first, HasSubstr(c.expected)) << args;
   EXPECT_TRUE(rest.empty() || rest == std::string(kCliHint) + "\n")
       << "more than one line of message for " << args << ":\n" << r.output;

@@ -48,7 +48,7 @@ TEST(FieldCli, ExportsOpenInVtk) {
     GTEST_SKIP() << "python3-vtk9 not available";
   const auto dir = scratch_dir("field_vtk");
   const auto r = run_granpen(
-      "field --geometry circle --phi 20deg --surcharge 1kPa --unit-weight 15kN/m3 --radius 0.05 "
+      "field --geometry circle --phi 20deg --surcharge 1kPa --unit-weight 15kN/m3 --radius 0.05m "
       "--n 30 --out-vtu net.vtu --out-grid grid.vti --grid-n 40",
       dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -80,16 +80,16 @@ TEST(FieldCli, BadInputIsOneLineNamingTheParameter) {
     const char* message;
   };
   const Case cases[] = {
-      {"field --geometry strip --half-angle 45deg --phi 30deg --surcharge 1 --radius 1",
+      {"field --geometry strip --half-angle 45deg --phi 30deg --surcharge 1Pa --radius 1m",
        "--half-angle applies to --geometry cone only"},
-      {"field --geometry cone --half-angle 30deg --wall-friction 0.9 --phi 30deg --surcharge 1 "
-       "--radius 1",
+      {"field --geometry cone --half-angle 30deg --wall-friction 0.9 --phi 30deg --surcharge 1Pa "
+       "--radius 1m",
        "delta must be in [0, phi]"},
-      {"field --phi 75deg --surcharge 1 --radius 1", "friction angle phi = 75 deg must be in"},
-      {"field --phi 30deg --surcharge 1 --radius -1mm", "radius a = -0.001 m must be"},
-      {"field --geometry disk --phi 30deg --surcharge 1 --radius 1", "geometry 'disk'"},
-      {"field --phi 0 --radius 1 --surcharge 1", "no strength"},
-      {"field --geometry cone --phi 30deg --surcharge 1 --radius 1", "needs --half-angle"},
+      {"field --phi 75deg --surcharge 1Pa --radius 1m", "friction angle phi = 75 deg must be in"},
+      {"field --phi 30deg --surcharge 1Pa --radius -1mm", "radius a = -0.001 m must be"},
+      {"field --geometry disk --phi 30deg --surcharge 1Pa --radius 1m", "geometry 'disk'"},
+      {"field --phi 0 --radius 1m --surcharge 1Pa", "no strength"},
+      {"field --geometry cone --phi 30deg --surcharge 1Pa --radius 1m", "needs --half-angle"},
   };
   for (const auto& c : cases) {
     const auto r = run_granpen(c.args);
@@ -102,7 +102,7 @@ TEST(FieldCli, BadInputIsOneLineNamingTheParameter) {
 TEST(FieldCli, FoldedNetIsReported) {
   const auto dir = scratch_dir("field_fold");
   const auto r =
-      run_granpen("field --phi 40deg --surcharge 1kPa --radius 0.05 --n 30 --json f.json", dir);
+      run_granpen("field --phi 40deg --surcharge 1kPa --radius 0.05m --n 30 --json f.json", dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("folds"));
   const auto js = read_json(dir / "f.json");
@@ -113,7 +113,7 @@ TEST(FieldCli, FoldedNetIsReported) {
 TEST(FieldCli, FrozenNetMatchesClosedForm) {
   const auto dir = scratch_dir("field_frozen");
   const auto r = run_granpen(
-      "field --geometry cone --half-angle 60deg --wall-friction 0.27 --phi 21deg --surcharge 100 "
+      "field --geometry cone --half-angle 60deg --wall-friction 0.27 --phi 21deg --surcharge 100Pa "
       "--radius 42.9mm --n 30 --frozen-net --json z.json",
       dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -129,7 +129,7 @@ TEST(FieldCli, RoughStripCurvedTrappedZone) {
   const auto dir = scratch_dir("field_rough_strip");
   const auto r = run_granpen(
       "field --geometry strip --base rough --phi 30deg --surcharge 1kPa --unit-weight 1kN/m3 "
-      "--radius 1 --n 16 --json r.json --out-vtu net.vtu",
+      "--radius 1m --n 16 --json r.json --out-vtu net.vtu",
       dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("curved characteristic"));

@@ -20,8 +20,9 @@ TEST(Units, SuffixesConvertToSI) {
   EXPECT_DOUBLE_EQ(parse_quantity("30deg", Dimension::kAngle, "Theta"), std::numbers::pi / 6);
   EXPECT_DOUBLE_EQ(parse_quantity("2.1kPa", Dimension::kPressure, "C"), 2100.0);
   EXPECT_DOUBLE_EQ(parse_quantity("15kN/m3", Dimension::kUnitWeight, "gamma"), 15000.0);
-  EXPECT_DOUBLE_EQ(parse_quantity("1e-3", Dimension::kLength, "radius"), 1e-3);  // bare = SI
-  EXPECT_DOUBLE_EQ(parse_quantity("+2", Dimension::kLength, "radius"), 2.0);
+  EXPECT_DOUBLE_EQ(parse_quantity("1e-3m", Dimension::kLength, "radius"), 1e-3);
+  EXPECT_DOUBLE_EQ(parse_quantity("+2 m", Dimension::kLength, "radius"), 2.0);
+  EXPECT_THROW(parse_quantity("1e-3", Dimension::kLength, "radius"), InputError);  // no unit
 }
 
 TEST(Units, BadUnitsAndNumbersNameTheParameter) {
