@@ -1,4 +1,5 @@
 // `granpen invert`: phi and C' from a measured force-depth curve (the inverse of WG-MALT).
+#include <cctype>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -10,6 +11,7 @@
 #include "core/citations.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/input_units.hpp"
 #include "core/output.hpp"
 #include "core/units.hpp"
 #include "core/version.hpp"
@@ -28,7 +30,8 @@ struct InvertOptions {
   std::string json;
 };
 
-// A column chosen by name, or the first whose name starts with one of `prefixes`.
+// A column chosen by name, or the first whose name part (split_header: "Load" of "Load (kN)")
+// starts with one of `prefixes`, ignoring case.
 std::size_t pick_column(const std::vector<std::string>& names, const std::string& name,
                         std::initializer_list<const char*> prefixes, const char* what) {
   std::string list;
@@ -39,26 +42,15 @@ std::size_t pick_column(const std::vector<std::string>& names, const std::string
     throw InputError("--" + std::string(what) + "-column: column '" + name +
                      "' not found; the table has: " + list);
   }
+  auto lower = [](std::string s) {
+    for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+  };
   for (const char* p : prefixes)
     for (std::size_t j = 0; j < names.size(); ++j)
-      if (names[j].rfind(p, 0) == 0) return j;
+      if (lower(split_header(names[j]).name).rfind(lower(p), 0) == 0) return j;
   throw InputError(std::string("no ") + what + " column found among: " + list + "; name it with --" +
                    what + "-column");
-}
-
-// Unit of a column: the flag if given (it may not contradict the header), else from the
-// header ("depth_mm", "F [N]"), else SI.
-double column_factor(const std::string& header, const std::string& flag_unit, Dimension dim,
-                     const char* what) {
-  const std::string flag = std::string("--") + what + "-unit";
-  if (auto f = column_unit(header, flag_unit, dim, flag)) return *f;
-  const HeaderField h = split_header(header);
-  if (h.unit.empty()) return 1.0;  // no unit in the header: SI
-  std::string units;
-  for (auto u : accepted_units(dim))
-    if (!u.empty()) units += (units.empty() ? "" : ", ") + std::string(u);
-  throw InputError("column '" + header + "': unknown " + std::string(dimension_name(dim)) +
-                   " unit '" + h.unit + "' (use " + units + ", or give " + flag + ")");
 }
 
 int run(const InvertOptions& o) {
@@ -69,11 +61,15 @@ int run(const InvertOptions& o) {
   // Streamed: only the depth and the force column are kept (a 10^6-row file costs two columns).
   Table t = read_csv(o.curve, [&o](const std::vector<std::string>& names) {
     return std::vector<std::size_t>{
-        pick_column(names, o.depth_column, {"depth", "z_p", "z"}, "depth"),
-        pick_column(names, o.force_column, {"F_z", "force", "F_wet", "F"}, "force")};
+        pick_column(names, o.depth_column, {"depth", "z_p", "z", "penetration"}, "depth"),
+        pick_column(names, o.force_column, {"F_z", "force", "F_wet", "F", "load"}, "force")};
   });
-  const double fz = column_factor(t.names[0], o.depth_unit, Dimension::kLength, "depth");
-  const double ff = column_factor(t.names[1], o.force_unit, Dimension::kForce, "force");
+  // Each column's unit: from its header ("depth (mm)", "F [N]", "z_p_mm") or the flag; a
+  // column with neither is refused rather than read in metres or newtons.
+  const double fz =
+      take_column_unit(t.names[0], o.depth_unit, Dimension::kLength, "--depth-unit", o.curve, "depth").factor;
+  const double ff =
+      take_column_unit(t.names[1], o.force_unit, Dimension::kForce, "--force-unit", o.curve, "force").factor;
   std::vector<double> depth = std::move(t.columns[0]), force = std::move(t.columns[1]);
   for (auto& z : depth) z *= fz;
   for (auto& f : force) f *= ff;
@@ -123,6 +119,7 @@ int run(const InvertOptions& o) {
     j["K_phi"] = r.coefficients.K_phi;
     j["K_c"] = r.coefficients.K_c;
     j["f_theta"] = r.coefficients.f_theta;
+    j["input_units"] = input_units_json();
     j["citations"] = citations_json({"iikawa2024", "kang2018"});
     outputs.write(o.json, j.dump(2) + "\n");
     std::cout << "  summary written to " << o.json << "\n";
@@ -135,12 +132,12 @@ const Registration reg{"invert", 20, [](CLI::App& parent) -> Runner {
   auto* sub = parent.add_subcommand(
       "invert", "fit the friction angle phi and cohesion C' to a measured force-depth curve");
   auto o = std::make_shared<InvertOptions>();
-  sub->add_option("curve", o->curve, "CSV file with a depth and a force column")->required();
+  sub->add_option("curve", o->curve, "CSV file (comma, semicolon or tab) with a depth and a force column, units in the header: 'depth (mm)', 'F [N]', 'z_p_mm', 'depth/mm' (docs/units.md)")->required();
   o->layer.add_to(sub, false);
-  sub->add_option("--depth-column", o->depth_column, "name of the depth column (default: first named depth*, z_p*)");
-  sub->add_option("--force-column", o->force_column, "name of the force column (default: first named F_z*, force*, F*)");
-  sub->add_option("--depth-unit", o->depth_unit, "unit of the depth column if the header has none (m, mm, ...); refused if it contradicts the header");
-  sub->add_option("--force-unit", o->force_unit, "unit of the force column if the header has none (N, mN, kN); refused if it contradicts the header");
+  sub->add_option("--depth-column", o->depth_column, "name of the depth column (default: first named depth*, z_p*, z*, ignoring case)");
+  sub->add_option("--force-column", o->force_column, "name of the force column (default: first named F_z*, force*, F*, load*, ignoring case)");
+  sub->add_option("--depth-unit", o->depth_unit, "unit of the depth column if the header has none (m, mm, ...; a column without either is refused); refused if it contradicts the header");
+  sub->add_option("--force-unit", o->force_unit, "unit of the force column if the header has none (N, mN, kN; a column without either is refused); refused if it contradicts the header");
   sub->add_option("--weighting", o->weighting, "relative (constant relative noise, default) or uniform");
   sub->add_option("--confidence", o->confidence, "confidence level of the intervals (default 0.95)");
   sub->add_option("--json", o->json, "write phi_deg, cohesion_Pa, their intervals and the residual as JSON (- for standard output)");

@@ -1,12 +1,14 @@
 #include "compare/reference_io.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <sstream>
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/input_file.hpp"
+#include "core/input_units.hpp"
 #include "core/units.hpp"
 
 namespace granpen::compare {
@@ -35,20 +37,20 @@ std::size_t pick_column(const std::vector<std::string>& names, const std::string
   }
   for (const auto& c : candidates)
     if (auto j = find(c)) return *j;
+  auto lower = [](std::string s) {
+    for (auto& ch : s) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    return s;
+  };
   for (const auto& c : candidates)
     for (std::size_t j = 0; j < names.size(); ++j)
-      if (split_header(names[j]).name == c) return j;
+      if (lower(split_header(names[j]).name) == lower(c)) return j;
   throw InputError(source + ": no " + role + " column found (tried " + join(candidates) +
                    "; columns: " + join(names) + "); name it with depth_column / force_column");
 }
 
 double column_factor(const std::string& field, const std::string& unit_override, Dimension dim,
                      const std::string& role, const std::string& source) {
-  if (auto f = column_unit(field, unit_override, dim, source + ": " + role + "_unit"))
-    return *f;
-  throw InputError(source + ": the " + role + " column '" + field + "' carries no " +
-                   std::string(dimension_name(dim)) +
-                   " unit in its name (e.g. depth_mm, F_N); give depth_unit / force_unit");
+  return take_column_unit(field, unit_override, dim, role + "_unit", source, role).factor;
 }
 
 Series finish(Series s, const ReferenceFormat& format, const std::string& source) {
@@ -68,7 +70,7 @@ const std::vector<std::string>& depth_column_candidates() {
 
 const std::vector<std::string>& force_column_candidates() {
   static const std::vector<std::string> names{"F_z_N", "F_N", "force_N", "F_z", "F", "force",
-                                              "v_Fz", "Fz", "F_wet", "F_dry"};
+                                              "v_Fz", "Fz", "F_wet", "F_dry", "load"};
   return names;
 }
 
@@ -122,6 +124,11 @@ Series ave_time_series(Lines& lines, const std::string& source, const ReferenceF
         // LIGGGHTS runs in `units si`: metres and newtons unless told otherwise.
         if (!format.depth_unit.empty()) kd = unit_factor(format.depth_unit, Dimension::kLength, "depth unit");
         if (!format.force_unit.empty()) kf = unit_factor(format.force_unit, Dimension::kForce, "force unit");
+        auto& log = InputUnitLog::instance();
+        log.record({"depth column", format.depth_unit.empty() ? "fix ave/time of " + source + " (units si)" : "depth_unit",
+                    names[jd], format.depth_unit.empty() ? "m" : format.depth_unit, kd, "m"});
+        log.record({"force column", format.force_unit.empty() ? "fix ave/time of " + source + " (units si)" : "force_unit",
+                    names[jf], format.force_unit.empty() ? "N" : format.force_unit, kf, "N"});
       }
       continue;
     }

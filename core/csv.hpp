@@ -32,7 +32,10 @@ void write_csv(const std::filesystem::path& path, const Table& table);
 using ColumnPicker = std::function<std::vector<std::size_t>(const std::vector<std::string>& names)>;
 
 /// Parses CSV text: one header line, then numeric rows; '#' lines and blank lines are skipped,
-/// a UTF-8 byte-order mark and CRLF line ends are accepted. Throws FileError
+/// and so are title lines before the header (the header is the last line before the first row
+/// that starts with a number). Fields are separated by commas, semicolons or tabs (the header
+/// decides; with semicolons or tabs a decimal comma is read too); double quotes around a header
+/// field are dropped. A UTF-8 byte-order mark and CRLF line ends are accepted. Throws FileError
 /// "<source>:<line>: ..." on a short row, a non-number or a non-finite value. With `pick`,
 /// only the chosen columns are kept (Table::names are theirs, in that order); every field of
 /// every row is still checked.
@@ -42,7 +45,7 @@ Table parse_csv(std::string_view text, const std::string& source, const ColumnPi
 /// kMaxDataInputBytes), so memory holds only the columns kept, never the whole file.
 Table read_csv(const std::filesystem::path& path, const ColumnPicker& pick = {});
 
-/// A column header "name_unit" (e.g. "depth_mm", "force_N") or "name [unit]" split into parts.
+/// A column header split into name and unit: "depth (mm)", "F [N]", "depth/mm", "z_p_mm".
 struct HeaderField {
   std::string name;
   std::string unit;  // empty if none
@@ -56,5 +59,19 @@ HeaderField split_header(const std::string& field);
 /// the numbers are.
 std::optional<double> column_unit(const std::string& header, const std::string& flag_unit,
                                   Dimension dim, const std::string& flag_name);
+
+/// The unit taken for a CSV column and where it came from.
+struct ColumnUnit {
+  double factor = 1.0;       // to SI
+  std::string unit;          // "mm"
+  bool from_option = false;  // given by `option` (else read from the header)
+};
+
+/// column_unit(), but a column with no unit in its header and none given is refused
+/// (InputError "<source>: the <role> column '<header>' has no unit; write it in the header,
+/// e.g. 'depth (mm)', or give <option> ..."). Records the unit (core/input_units.hpp).
+ColumnUnit take_column_unit(const std::string& header, const std::string& given_unit,
+                            Dimension dim, const std::string& option, const std::string& source,
+                            const std::string& role);
 
 }  // namespace granpen

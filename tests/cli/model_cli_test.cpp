@@ -55,14 +55,14 @@ TEST(ModelCli, BadInputOneLineErrorNonZeroExitNoFile) {
         BadInput{"--material angular --half-angle 90deg --radius 1mm",
                  "half-angle Theta = 90 deg must be in (0, 90) deg"},
         BadInput{"--material angular --half-angle 30deg --radius 0", "radius R = 0 m must be in (0, 1000] m"},
-        BadInput{"--material angular --half-angle 30deg --radius 1e308", "radius R = 1e+308 m must be in (0, 1000] m"},
+        BadInput{"--material angular --half-angle 30deg --radius 1e308m", "radius R = 1e+308 m must be in (0, 1000] m"},
         BadInput{"--material angular --half-angle 30deg --radius 1mm --cohesion -1Pa",
                  "cohesion C = -1 Pa must be >= 0 Pa"},
         BadInput{"--material angular --half-angle 30deg --radius 1mm --packing 1.0",
                  "packing fraction psi = 1 must be in (0, 1)"},
         BadInput{"--material angular --half-angle 30deg --radius 1mm --packing 0",
                  "packing fraction psi = 0 must be in (0, 1)"},
-        BadInput{"--material angular --half-angle 30deg --radius 1mm --density -5",
+        BadInput{"--material angular --half-angle 30deg --radius 1mm --density -5kg/m3",
                  "grain density rho_g = -5 kg/m3 must be > 0 kg/m3"},
         BadInput{"--material angular --half-angle 30deg --radius 1mm --depth-max 0",
                  "maximum depth = 0 m must be in (0, 1000] m"},
@@ -163,7 +163,7 @@ TEST(InvertCli, MalformedCurvesNameTheLine) {
   std::ofstream(dir / "parsecs.csv") << "depth_parsecs,F_N\n0.01,1\n0.02,2\n0.03,3\n0.04,4\n";
   r = run_granpen("invert parsecs.csv --material angular --half-angle 30deg --radius 1cm", dir);
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_THAT(r.output, HasSubstr("column 'depth_parsecs': unknown length unit 'parsecs'"));
+  EXPECT_THAT(r.output, HasSubstr("column 'depth_parsecs' carries no length unit ('parsecs' is not one)"));
   r = run_granpen("invert none.csv --material angular --half-angle 30deg --radius 1cm", dir);
   EXPECT_NE(r.exit_code, 0);
   EXPECT_FALSE(std::filesystem::exists(dir / "r.json"));
