@@ -108,11 +108,15 @@ void ParamSpec::check(double value_si) const {
 
 std::string ParamSpec::help_line() const {
   std::string s(help);
-  s += " [";
-  s += shown_unit.empty() ? std::string(si_unit(dim).empty() ? "-" : si_unit(dim))
-                          : std::string(shown_unit);
-  s += "; " + range.describe(shown_scale(), "");
-  if (default_si) s += "; default " + format_number(*default_si / shown_scale());
+  const std::string unit(shown_unit.empty() ? si_unit(dim) : shown_unit);
+  if (dim == Dimension::kDimensionless) {
+    s += " [-; " + range.describe(1.0, "");
+  } else {
+    // The unit is part of the value: say so, with the units accepted (docs/units.md).
+    s += " [" + std::string(dimension_name(dim)) + " with a unit (" + unit_list(dim) + "); " +
+         range.describe(shown_scale(), unit);
+  }
+  if (default_si) s += "; default " + format_number(*default_si / shown_scale()) + (unit.empty() ? "" : " " + unit);
   s += "]";
   return s;
 }

@@ -189,7 +189,9 @@ TEST(UnitsDoc, EveryDimensionalFileKeyIsInTheTable) {
     for (const auto& s : list) specs.push_back(&s);
   for (const ParamSpec* s : specs) {
     if (s->dim == Dimension::kDimensionless) continue;
-    EXPECT_THAT(doc, HasSubstr("`" + std::string(s->key) + "`")) << s->key;
+    std::string quoted = "`";  // appended: GCC 12 warns falsely (-Wrestrict) on "`" + string
+    quoted.append(s->key).append("`");
+    EXPECT_THAT(doc, HasSubstr(quoted)) << s->key;
   }
 }
 
