@@ -1,13 +1,15 @@
 #include "mesh/triangulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
-#include <set>
 #include <utility>
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_2.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
+#include <CGAL/property_map.h>
+#include <CGAL/spatial_sort.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
@@ -18,7 +20,11 @@ namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 constexpr std::size_t kNoIndex = std::numeric_limits<std::size_t>::max();
-using Vb = CGAL::Triangulation_vertex_base_with_info_2<std::size_t, Kernel>;
+// Input index of a vertex; vertices created where constraints cross (a folded input) keep none.
+struct VertexInfo {
+  std::size_t index = kNoIndex;
+};
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<VertexInfo, Kernel>;
 struct FaceInfo {
   bool inside = false;
 };
@@ -27,6 +33,62 @@ using Fb = CGAL::Constrained_triangulation_face_base_2<Kernel, Fbi>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, Tds, CGAL::Exact_predicates_tag>;
 using KPoint = Kernel::Point_2;
+
+// Point-in-polygon by the odd-even rule (a simple polygon's inside; a self-intersecting one's
+// odd-winding part), with exact orientation tests: edges are binned into horizontal slabs so
+// that a query looks only at the few edges its horizontal ray can cross. Points on the
+// boundary are outside.
+class PolygonTest {
+ public:
+  explicit PolygonTest(const std::vector<KPoint>& v) : v_(v) {
+    const std::size_t m = v_.size();
+    ymin_ = ymax_ = v_[0].y();
+    for (const KPoint& p : v_) {
+      ymin_ = std::min(ymin_, p.y());
+      ymax_ = std::max(ymax_, p.y());
+    }
+    bins_.resize(std::max<std::size_t>(1, m));
+    scale_ = ymax_ > ymin_ ? static_cast<double>(bins_.size()) / (ymax_ - ymin_) : 0.0;
+    for (std::size_t j = 0; j < m; ++j) {
+      const KPoint& a = v_[j];
+      const KPoint& b = v_[(j + 1) % m];
+      for (std::size_t q = bin(std::min(a.y(), b.y())); q <= bin(std::max(a.y(), b.y())); ++q)
+        bins_[q].push_back(j);
+    }
+  }
+
+  bool inside(const KPoint& c) const {
+    if (!(c.y() >= ymin_ && c.y() <= ymax_)) return false;
+    const std::size_t m = v_.size();
+    bool in = false;
+    for (std::size_t j : bins_[bin(c.y())]) {
+      const KPoint& a = v_[j];
+      const KPoint& b = v_[(j + 1) % m];
+      const bool up = b.y() > a.y();
+      const KPoint& lo = up ? a : b;
+      const KPoint& hi = up ? b : a;
+      if (c.y() < lo.y() || c.y() > hi.y()) continue;
+      const CGAL::Orientation o = CGAL::orientation(lo, hi, c);
+      if (o == CGAL::COLLINEAR && c.x() >= std::min(a.x(), b.x()) &&
+          c.x() <= std::max(a.x(), b.x()))
+        return false;  // on the boundary
+      // A crossing of the ray from c towards +x: the edge spans c.y (half-open at the top)
+      // and c lies to its left.
+      if (c.y() < hi.y() && o == CGAL::LEFT_TURN) in = !in;
+    }
+    return in;
+  }
+
+ private:
+  std::size_t bin(double y) const {
+    const double t = (y - ymin_) * scale_;
+    if (!(t > 0.0)) return 0;
+    return std::min(bins_.size() - 1, static_cast<std::size_t>(t));
+  }
+  const std::vector<KPoint>& v_;
+  double ymin_ = 0.0, ymax_ = 0.0, scale_ = 0.0;
+  std::vector<std::vector<std::size_t>> bins_;
+};
 
 }  // namespace
 
@@ -41,11 +103,23 @@ Triangulation::Triangulation(const std::vector<Point>& points,
   mesh_.points = points;
   Cdt& cdt = impl_->cdt;
   std::vector<Cdt::Vertex_handle> handle(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i)
-    handle[i] = cdt.insert(KPoint(points[i].x, points[i].y));
+  // Inserted in Hilbert order, each located from the previous one: few flips and short walks
+  // (in mesh order, points along a characteristic make long thin triangles to flip away).
+  std::vector<KPoint> kp;
+  kp.reserve(points.size());
+  for (const Point& p : points) kp.emplace_back(p.x, p.y);
+  std::vector<std::size_t> order(points.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  using SortTraits =
+      CGAL::Spatial_sort_traits_adapter_2<Kernel, CGAL::Pointer_property_map<KPoint>::type>;
+  CGAL::spatial_sort(order.begin(), order.end(), SortTraits(CGAL::make_property_map(kp)));
+  Cdt::Face_handle hint;
+  for (std::size_t i : order) {
+    handle[i] = cdt.insert(kp[i], hint);
+    hint = handle[i]->face();
+  }
   // Vertex info: the first input index at that location.
-  for (std::size_t i = points.size(); i-- > 0;) handle[i]->info() = i;
-  const std::set<Cdt::Vertex_handle> known(handle.begin(), handle.end());
+  for (std::size_t i = points.size(); i-- > 0;) handle[i]->info().index = i;
   auto add_polyline = [&](const std::vector<std::size_t>& line, bool closed) {
     for (std::size_t j = 0; j + 1 < line.size() + (closed ? 1 : 0); ++j) {
       const auto u = handle.at(line[j]), v = handle.at(line[(j + 1) % line.size()]);
@@ -54,42 +128,25 @@ Triangulation::Triangulation(const std::vector<Point>& points,
   };
   add_polyline(boundary, true);
   for (const auto& line : constraints) add_polyline(line, false);
-  // Vertices created where constraints cross (a folded input) carry no input index.
-  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
-    if (known.count(v) == 0) v->info() = kNoIndex;
 
-  CGAL::Polygon_2<Kernel> polygon;
+  std::vector<KPoint> polygon;
   for (std::size_t idx : boundary) {
     const KPoint p(points.at(idx).x, points.at(idx).y);
-    if (polygon.is_empty() || polygon.vertex(polygon.size() - 1) != p) polygon.push_back(p);
+    if (polygon.empty() || polygon.back() != p) polygon.push_back(p);
   }
-  if (polygon.size() > 1 && polygon.vertex(0) == polygon.vertex(polygon.size() - 1))
-    polygon.erase(polygon.vertices_end() - 1);
+  if (polygon.size() > 1 && polygon.front() == polygon.back()) polygon.pop_back();
   if (polygon.size() < 3) throw ComputeError("triangulation: the domain boundary has < 3 points");
-  const bool simple = polygon.is_simple();
+  // A simple boundary's inside; a non-simple one (folded net) by the odd-even rule.
+  const PolygonTest test(polygon);
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
     const KPoint c = CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(),
                                     f->vertex(2)->point());
-    // A non-simple boundary (folded net) is tested by the odd-even rule, which CGAL's
-    // bounded_side requires simplicity for; fall back to a crossing count.
-    bool inside = false;
-    if (simple) {
-      inside = polygon.bounded_side(c) == CGAL::ON_BOUNDED_SIDE;
-    } else {
-      for (std::size_t j = 0, m = polygon.size(); j < m; ++j) {
-        const KPoint& a = polygon.vertex(j);
-        const KPoint& b = polygon.vertex((j + 1) % m);
-        if ((a.y() > c.y()) != (b.y() > c.y()) &&
-            c.x() < a.x() + (c.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
-          inside = !inside;
-      }
-    }
     bool indexed = true;
-    for (int q = 0; q < 3; ++q) indexed = indexed && f->vertex(q)->info() != kNoIndex;
-    f->info().inside = inside && indexed;
+    for (int q = 0; q < 3; ++q) indexed = indexed && f->vertex(q)->info().index != kNoIndex;
+    f->info().inside = indexed && test.inside(c);
     if (f->info().inside)
-      mesh_.triangles.push_back(
-          {f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
+      mesh_.triangles.push_back({f->vertex(0)->info().index, f->vertex(1)->info().index,
+                                 f->vertex(2)->info().index});
   }
   if (mesh_.triangles.empty()) throw ComputeError("triangulation: no triangle inside the domain");
 }
@@ -116,7 +173,7 @@ std::optional<Stencil> Triangulation::locate(double x, double y) const {
   const double w1 = ((x - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (y - a.y())) / det;
   const double w2 = ((b.x() - a.x()) * (y - a.y()) - (x - a.x()) * (b.y() - a.y())) / det;
   st.weight = {1.0 - w1 - w2, w1, w2};
-  for (int q = 0; q < 3; ++q) st.vertex[static_cast<std::size_t>(q)] = f->vertex(q)->info();
+  for (int q = 0; q < 3; ++q) st.vertex[static_cast<std::size_t>(q)] = f->vertex(q)->info().index;
   return st;
 }
 

@@ -28,10 +28,12 @@ constexpr double kAxisGuard = 1e-12;
 constexpr double kExtentTol = 1e-11;
 constexpr int kMaxExtentIterations = 200;
 constexpr int kMaxBracketSteps = 40;
-// Extent of a net finer than kCoarseN is first found on a net kCoarseFactor times coarser and
-// bracketed within +-kCoarseBracket of it (widened if needed).
+constexpr int kMaxSecantSteps = 8;
+// Extent of a net finer than kCoarseN is first found on a net kCoarseFactor times coarser
+// (extrapolated from it and its own coarse net) and found from there by secant steps, or if
+// they fail bracketed within +-kCoarseBracket of it (widened if needed).
 constexpr std::size_t kCoarseN = 32;
-constexpr std::size_t kCoarseFactor = 8;
+constexpr std::size_t kCoarseFactor = 4;
 constexpr double kCoarseBracket = 0.02;
 // Cells with |signed area| below this fraction of a^2 / n^2 are degenerate (the fan at the edge).
 constexpr double kDegenerateArea = 1e-10;
@@ -52,10 +54,10 @@ constexpr double kRoughStripLambda0 = 0.4;
 
 // Constants of the characteristic relations for one problem.
 struct Ctx {
-  double phi, sin_phi, cos_phi, tan_phi, mu, tan_mu, k, H, c, gamma, a;
+  double phi, sin_phi, cos_phi, tan_phi, mu, tan_mu, cos_mu, sin_mu, k, half_inv_k, H, c, gamma, a;
   double m;  // 0 plane strain, 1 axial symmetry
   // Wall (intruder surface) through the edge O = (a, 0), direction towards the axis.
-  double wall_theta, wall_psi, wall_dr, wall_dz;
+  double wall_theta, wall_psi, wall_dr, wall_dz, cos_wall_psi, sin_wall_psi;
   bool wall_on_ray;  // the wall is a straight last ray of the fan (stagnant zone, delta = phi)
   // Rough flat base: the last fan ray is the curved boundary of the rigid trapped zone, a
   // beta-line from the edge with both relations, meeting the axis at psi = pi/2 (section 3 of
@@ -80,61 +82,153 @@ double rhs(const Ctx& k, double sign, double dr, double dz, double rbar, double 
   return g;
 }
 
-// Interior point C from its alpha-parent A and beta-parent B (modified Euler).
-Node interior(const Ctx& k, const Node& A, const Node& B, Region region) {
+// Direction cosines and circle radius carried with each node of the net, so that a unit process
+// needs no trigonometric call: cos/sin of psi -+ mu follow from cos/sin psi and mu, the mean
+// angle of two directions is their bisector, and a corrector's small change of psi (or X) is
+// applied as a rotation (or factor) by its Taylor series.
+struct Trig {
+  double c = 1.0, s = 0.0;  // cos(psi), sin(psi)
+  double R = 0.0;           // circle_radius(X)
+};
+
+// Below this |delta| (rad, or in X sin(phi)) the series below are exact to rounding (the first
+// neglected terms are delta^8/8! < 1e-20).
+constexpr double kSeriesMax = 1e-2;
+
+// (cos, sin)(delta), by the series for small |delta|. The coefficients are constexpr: the
+// library is built with -frounding-math, under which 1.0 / 6.0 would be divided at run time.
+constexpr double kInv2 = 1.0 / 2.0, kInv3 = 1.0 / 3.0, kInv4 = 1.0 / 4.0, kInv5 = 1.0 / 5.0,
+                 kInv6 = 1.0 / 6.0, kInv7 = 1.0 / 7.0, kInv24 = 1.0 / 24.0,
+                 kInv120 = 1.0 / 120.0, kInv720 = 1.0 / 720.0, kInv5040 = 1.0 / 5040.0;
+void turn(double delta, double& cd, double& sd) {
+  if (std::abs(delta) < kSeriesMax) {
+    const double d2 = delta * delta;
+    cd = 1.0 - d2 * (kInv2 - d2 * (kInv24 - d2 * kInv720));
+    sd = delta * (1.0 - d2 * (kInv6 - d2 * (kInv120 - d2 * kInv5040)));
+  } else {
+    cd = std::cos(delta);
+    sd = std::sin(delta);
+  }
+}
+
+// (c, s) turned by the angle whose cosine and sine are (cd, sd).
+void rotate(double& c, double& s, double cd, double sd) {
+  const double cn = c * cd - s * sd;
+  s = s * cd + c * sd;
+  c = cn;
+}
+
+// Circle radius R(X) from R(X0) for X = X0 + dX (phi > 0).
+double radius_step(const Ctx& k, double R, double X, double dX) {
+  const double x = dX * k.sin_phi;
+  if (std::abs(x) >= kSeriesMax) return circle_radius(k, X);
+  return R * (1.0 + x * (1.0 + x * kInv2 * (1.0 + x * kInv3 * (1.0 + x * kInv4 * (1.0 + x * kInv5 *
+                                           (1.0 + x * kInv6 * (1.0 + x * kInv7)))))));
+}
+
+// Unit vector halfway between two unit vectors less than pi apart.
+void bisector(double c1, double s1, double c2, double s2, double& c, double& s) {
+  const double x = c1 + c2, y = s1 + s2, inv = 1.0 / std::sqrt(x * x + y * y);
+  c = x * inv;
+  s = y * inv;
+}
+
+// Interior point C from its alpha-parent A and beta-parent B (modified Euler: trapezoidal
+// corrector passes until psi and X settle). tC receives C's direction cosines and circle
+// radius.
+Node interior(const Ctx& k, const Node& A, const Trig& tA, const Node& B, const Trig& tB,
+              Region region, Trig& tC) {
   Node C;
   C.region = region;
+  // Directions of the alpha-line at A (psi - mu) and of the beta-line at B (psi + mu).
+  const double a_c = tA.c * k.cos_mu + tA.s * k.sin_mu, a_s = tA.s * k.cos_mu - tA.c * k.sin_mu;
+  const double b_c = tB.c * k.cos_mu - tB.s * k.sin_mu, b_s = tB.s * k.cos_mu + tB.c * k.sin_mu;
+  const double RA = tA.R, RB = tB.R;
+  // Chord directions of the current pass: alpha at (psi_A + psi_C)/2 - mu, beta at
+  // (psi_B + psi_C)/2 + mu (the parents' own directions in the Euler pass).
+  double ca = a_c, sa = a_s, cb = b_c, sb = b_s;
+  auto mean_directions = [&] {
+    const double cc = tC.c * k.cos_mu, ss = tC.s * k.sin_mu, cs = tC.c * k.sin_mu,
+                 sc = tC.s * k.cos_mu;
+    bisector(a_c, a_s, cc + ss, sc - cs, ca, sa);
+    bisector(b_c, b_s, cc - ss, sc + cs, cb, sb);
+  };
   C.psi = 0.5 * (A.psi + B.psi);
   C.X = 0.5 * (A.X + B.X);
-  bool first = true;
+  bisector(tA.c, tA.s, tB.c, tB.s, tC.c, tC.s);  // of C's first psi, the mean of A's and B's
+  double RC = 0.5 * (RA + RB);
+  bool euler = true;
+  double last_change = 0.0;  // of the previous corrector pass (none yet)
+  const double dr = B.r - A.r, dz = B.z - A.z;
+  const double uA = A.X - k.k * A.psi, vB = B.X + k.k * B.psi;
+  const bool tresca = !(k.sin_phi > 0.0);
   for (int pass = 0; pass < kMaxCorrectorPasses; ++pass) {
-    const double ta = first ? A.psi - k.mu : 0.5 * (A.psi + C.psi) - k.mu;
-    const double tb = first ? B.psi + k.mu : 0.5 * (B.psi + C.psi) + k.mu;
-    const double ca = std::cos(ta), sa = std::sin(ta), cb = std::cos(tb), sb = std::sin(tb);
     const double det = sa * cb - ca * sb;  // sin(ta - tb), about -sin(2 mu)
-    const double dr = B.r - A.r, dz = B.z - A.z;
     const double la = (-dr * sb + dz * cb) / det;
     C.r = A.r + la * ca;
     C.z = A.z + la * sa;
-    const double RA = circle_radius(k, A.X), RB = circle_radius(k, B.X);
-    const double RC = first ? 0.5 * (RA + RB) : circle_radius(k, C.X);
     const double ga = rhs(k, -1.0, C.r - A.r, C.z - A.z, 0.5 * (A.r + C.r), 0.5 * (RA + RC));
     const double gb = rhs(k, +1.0, C.r - B.r, C.z - B.z, 0.5 * (B.r + C.r), 0.5 * (RB + RC));
     // X_C - k psi_C = X_A - k psi_A + G_a;  X_C + k psi_C = X_B + k psi_B + G_b.
-    const double u = A.X - k.k * A.psi + ga, v = B.X + k.k * B.psi + gb;
-    const double X = 0.5 * (u + v), psi = (v - u) / (2.0 * k.k);
+    const double u = uA + ga, v = vB + gb;
+    const double X = 0.5 * (u + v), psi = (v - u) * k.half_inv_k;
     const double change = std::abs(X - C.X) + std::abs(psi - C.psi);
+    if (euler) {
+      double cd = 0.0, sd = 0.0;
+      turn(psi - C.psi, cd, sd);
+      rotate(tC.c, tC.s, cd, sd);
+      RC = tresca ? k.c : circle_radius(k, X);
+      mean_directions();
+    } else {  // the mean directions turn by half of psi's change
+      double ch = 0.0, sh = 0.0;
+      turn(0.5 * (psi - C.psi), ch, sh);
+      rotate(ca, sa, ch, sh);
+      rotate(cb, sb, ch, sh);
+      rotate(tC.c, tC.s, ch * ch - sh * sh, 2.0 * sh * ch);
+      RC = tresca ? k.c : radius_step(k, RC, X, X - C.X);
+    }
     C.X = X;
     C.psi = psi;
-    if (!first && change < kCorrectorTol) break;
-    first = false;
+    // The passes contract by a factor rho = change / last_change (about the cell size): the
+    // error left in C is about change * rho.
+    if (!euler && (change < kCorrectorTol || change * change < kCorrectorTol * last_change))
+      break;
+    if (!euler) last_change = change;
+    euler = false;
   }
+  tC.R = RC;
   return C;
 }
 
 // Point C on the wall (straight, through O, psi prescribed) reached by the alpha-line from A.
-Node on_wall(const Ctx& k, const Node& A, Region region) {
+Node on_wall(const Ctx& k, const Node& A, const Trig& tA, Region region, Trig& tC) {
   Node C;
   C.region = region;
   C.psi = k.wall_psi;
-  const double ta = 0.5 * (A.psi + C.psi) - k.mu;
-  const double ca = std::cos(ta), sa = std::sin(ta);
+  tC.c = k.cos_wall_psi;
+  tC.s = k.sin_wall_psi;
+  // Direction of the alpha-line: the mean of A's and C's psi, less mu.
+  double ca = 0.0, sa = 0.0;
+  bisector(tA.c * k.cos_mu + tA.s * k.sin_mu, tA.s * k.cos_mu - tA.c * k.sin_mu,
+           tC.c * k.cos_mu + tC.s * k.sin_mu, tC.s * k.cos_mu - tC.c * k.sin_mu, ca, sa);
   // A + la (ca, sa) = O + lw (wall_dr, wall_dz)
   const double det = -ca * k.wall_dz + sa * k.wall_dr;
   const double dr = k.a - A.r, dz = -A.z;
   const double la = (-dr * k.wall_dz + dz * k.wall_dr) / det;
   C.r = A.r + la * ca;
   C.z = A.z + la * sa;
-  const double RA = circle_radius(k, A.X);
+  const double RA = tA.R;
   C.X = A.X + k.k * (C.psi - A.psi);
+  double RC = circle_radius(k, C.X);
   for (int pass = 0; pass < kMaxCorrectorPasses; ++pass) {
-    const double RC = circle_radius(k, C.X);
     const double X = A.X + k.k * (C.psi - A.psi) +
                      rhs(k, -1.0, C.r - A.r, C.z - A.z, 0.5 * (A.r + C.r), 0.5 * (RA + RC));
     const double change = std::abs(X - C.X);
+    RC = circle_radius(k, X);
     C.X = X;
     if (change < kCorrectorTol) break;
   }
+  tC.R = RC;
   return C;
 }
 
@@ -146,7 +240,10 @@ Ctx make_ctx(const Problem& p) {
   k.tan_phi = std::tan(p.phi);
   k.mu = kPi / 4.0 - p.phi / 2.0;
   k.tan_mu = std::tan(k.mu);
+  k.cos_mu = std::cos(k.mu);
+  k.sin_mu = std::sin(k.mu);
   k.k = 2.0 / k.cos_phi;
+  k.half_inv_k = 1.0 / (2.0 * k.k);
   k.H = p.phi > 0.0 ? p.cohesion / k.tan_phi : 0.0;
   k.c = p.cohesion;
   k.gamma = p.unit_weight;
@@ -188,6 +285,8 @@ Ctx make_ctx(const Problem& p) {
   }
   k.wall_dr = -std::sin(k.wall_theta);
   k.wall_dz = std::cos(k.wall_theta);
+  k.cos_wall_psi = std::cos(k.wall_psi);
+  k.sin_wall_psi = std::sin(k.wall_psi);
   return k;
 }
 
@@ -198,6 +297,7 @@ struct Builder {
   const Ctx& k;
   std::size_t N, M;
   std::vector<Node> nodes;
+  std::vector<Trig> trig;                         // per node, for the unit processes
   std::vector<std::size_t> passive, fan, active;  // index tables
   double fan_psi;  // psi of the last fan ray at the edge O
 
@@ -208,9 +308,21 @@ struct Builder {
   std::size_t& Y(std::size_t l, std::size_t i) { return fan[l * (N + 1) + i]; }
   std::size_t& W(std::size_t i, std::size_t j) { return active[i * (N + 1) + j]; }
 
-  std::size_t add(const Node& node) {
+  std::size_t add(const Node& node, const Trig& t) {
     nodes.push_back(node);
+    trig.push_back(t);
     return nodes.size() - 1;
+  }
+  // C from the nodes at indices a (alpha-parent) and b (beta-parent).
+  std::size_t add_interior(std::size_t a, std::size_t b, Region region) {
+    Trig t;
+    const Node C = interior(k, nodes[a], trig[a], nodes[b], trig[b], region, t);
+    return add(C, t);
+  }
+  std::size_t add_on_wall(std::size_t a, Region region) {
+    Trig t;
+    const Node C = on_wall(k, nodes[a], trig[a], region, t);
+    return add(C, t);
   }
 
   double surface_X() const {
@@ -222,36 +334,40 @@ struct Builder {
   // Builds everything; returns the signed radius where the last alpha-line lands on the wall.
   double build(double d) {
     nodes.clear();
+    trig.clear();
     passive.assign((N + 1) * (N + 1), 0);
     fan.assign((M + 1) * (N + 1), 0);
     active.assign(k.fan_ends_net() ? 0 : (N + 1) * (N + 1), 0);
     const double X0 = surface_X();
+    const double R0 = circle_radius(k, X0);
     for (std::size_t i = 0; i <= N; ++i) {
       const double xi = std::pow(static_cast<double>(i) / static_cast<double>(N), p.grading);
-      X(i, i) = add({k.a + d * xi, 0.0, 0.0, X0, Region::kPassive});
+      X(i, i) = add({k.a + d * xi, 0.0, 0.0, X0, Region::kPassive}, {1.0, 0.0, R0});
     }
     for (std::size_t i = 1; i <= N; ++i)
       for (std::size_t kk = i; kk-- > 0;)
-        X(kk, i) = add(interior(k, nodes[X(kk + 1, i)], nodes[X(kk, i - 1)], Region::kPassive));
+        X(kk, i) = add_interior(X(kk + 1, i), X(kk, i - 1), Region::kPassive);
     // Centred fan at O: s = s0 exp(2 tan(phi) psi) exactly (dr = dz = 0 there).
     for (std::size_t i = 0; i <= N; ++i) Y(0, i) = X(0, i);
     for (std::size_t l = 1; l <= M; ++l) {
       const double psi = fan_psi * static_cast<double>(l) / static_cast<double>(M);
-      Y(l, 0) = add({k.a, 0.0, psi, X0 + k.k * psi, Region::kFan});
+      const double X = X0 + k.k * psi;
+      Y(l, 0) = add({k.a, 0.0, psi, X, Region::kFan},
+                    {std::cos(psi), std::sin(psi), circle_radius(k, X)});
       const bool last_on_wall = k.wall_on_ray && l == M;
       for (std::size_t i = 1; i <= N; ++i) {
         if (last_on_wall)
-          Y(l, i) = add(on_wall(k, nodes[Y(l - 1, i)], Region::kFan));
+          Y(l, i) = add_on_wall(Y(l - 1, i), Region::kFan);
         else
-          Y(l, i) = add(interior(k, nodes[Y(l - 1, i)], nodes[Y(l, i - 1)], Region::kFan));
+          Y(l, i) = add_interior(Y(l - 1, i), Y(l, i - 1), Region::kFan);
       }
     }
     if (!k.fan_ends_net()) {
       for (std::size_t i = 0; i <= N; ++i) W(i, 0) = Y(M, i);
       for (std::size_t i = 1; i <= N; ++i) {
         for (std::size_t j = 1; j < i; ++j)
-          W(i, j) = add(interior(k, nodes[W(i, j - 1)], nodes[W(i - 1, j)], Region::kActive));
-        W(i, i) = add(on_wall(k, nodes[W(i, i - 1)], Region::kActive));
+          W(i, j) = add_interior(W(i, j - 1), W(i - 1, j), Region::kActive);
+        W(i, i) = add_on_wall(W(i, i - 1), Region::kActive);
       }
     }
     // A node beyond the axis (other than the landing point being solved for) or a non-finite
@@ -348,13 +464,60 @@ FoldReport detect_folds(const std::vector<Node>& nodes, const std::vector<Cell>&
   return rep;
 }
 
+// Secant steps for the extent from d0, starting with the slope dr_land/dd of a coarser net (or
+// of the previous fan angle): the landing radius is smooth and nearly linear in d, so a few
+// nets land it. False (the caller brackets instead) if a step overshoots the axis or stalls.
+bool secant_extent(Builder& b, double d0, double& slope, std::size_t& iterations, double& d) {
+  const double tol = kExtentTol * b.k.a;
+  double x0 = d0, f0 = b.build(x0);
+  ++iterations;
+  if (!std::isfinite(f0)) return false;
+  d = x0;
+  if (std::abs(f0) <= tol) return true;
+  double s = slope;
+  for (int it = 0; it < kMaxSecantSteps; ++it, ++iterations) {
+    const double x1 = x0 - f0 / s;
+    if (!(x1 > 0.0) || !std::isfinite(x1)) return false;
+    const double f1 = b.build(x1);
+    if (!std::isfinite(f1)) return false;
+    d = x1;
+    if (x1 != x0 && f1 != f0) s = (f1 - f0) / (x1 - x0);
+    if (std::abs(f1) <= tol) {
+      slope = s;
+      return true;
+    }
+    if (!(s < 0.0)) return false;  // the landing point moves towards the axis as d grows
+    x0 = x1;
+    f0 = f1;
+  }
+  return false;
+}
+
 // Extent d at which the last alpha-line of the builder's net (at its current fan angle) lands
-// on the axis: bracketed around d0 (+-width, widened as needed), then Illinois regula falsi.
-// The builder's nodes are left at the returned d.
-double find_extent(Builder& b, double d0, double width, std::size_t& iterations,
+// on the axis: by secant steps from d0 when a slope is known, else (or if they fail) bracketed
+// around d0 (+-width, widened as needed), then Illinois regula falsi. The builder's nodes are
+// left at the returned d; `slope` receives dr_land/dd from the last two finite nets.
+double find_extent(Builder& b, double d0, double width, std::size_t& iterations, double& slope,
                    bool* landed = nullptr) {
   const double a = b.k.a;
-  auto f = [&](double d) { return b.build(d); };
+  if (std::isfinite(slope) && slope < 0.0) {
+    double d = d0;
+    if (secant_extent(b, d0, slope, iterations, d)) {
+      if (landed) *landed = true;
+      return d;
+    }
+  }
+  double x_prev = kNaN, f_prev = kNaN, x_last = kNaN, f_last = kNaN;
+  auto f = [&](double d) {
+    const double r = b.build(d);
+    if (std::isfinite(r)) {
+      x_prev = x_last;
+      f_prev = f_last;
+      x_last = d;
+      f_last = r;
+    }
+    return r;
+  };
   double lo = (1.0 - width) * d0, hi = (1.0 + width) * d0;
   double flo = f(lo), fhi = f(hi);
   iterations += 2;
@@ -395,6 +558,7 @@ double find_extent(Builder& b, double d0, double width, std::size_t& iterations,
     d = lo;
   }
   if (landed) *landed = std::isfinite(fd) && std::abs(fd) <= 1e3 * kExtentTol * a;
+  if (x_last != x_prev && f_last != f_prev) slope = (f_last - f_prev) / (x_last - x_prev);
   return d;
 }
 
@@ -402,6 +566,9 @@ double find_extent(Builder& b, double d0, double width, std::size_t& iterations,
 struct NetRoot {
   double extent = 0.0;
   double fan_psi = 0.0;
+  double slope = kNaN;  // dr_land/dd near the root, for the secant steps of a finer net
+  double coarse_extent = kNaN;  // of this net's own coarse net (n_coarse), if it had one
+  std::size_t coarse_n = 0;
   std::size_t iterations = 0;
 };
 
@@ -418,7 +585,17 @@ NetRoot find_net(const Problem& problem, const Ctx& k, Builder& b) {
     Builder cb(coarse, k);
     const NetRoot c = find_net(coarse, k, cb);
     d0 = c.extent;
+    // The extent converges about as 1/n (the landing point on the axis, where the 1/r terms
+    // are singular, converges more slowly than the load): extrapolate from two coarse nets.
+    if (std::isfinite(c.coarse_extent) && c.coarse_n > 0) {
+      auto inv = [](std::size_t m) { return 1.0 / static_cast<double>(m); };
+      const double w = (inv(coarse.n) - inv(problem.n)) / (inv(c.coarse_n) - inv(coarse.n));
+      d0 = c.extent - w * (c.coarse_extent - c.extent);
+    }
     psi0 = c.fan_psi;
+    root.slope = c.slope;
+    root.coarse_extent = c.extent;
+    root.coarse_n = coarse.n;
     width = kCoarseBracket;
   } else {
     const bool straight = k.fan_ends_net();
@@ -428,7 +605,7 @@ NetRoot find_net(const Problem& problem, const Ctx& k, Builder& b) {
   }
   root.fan_psi = psi0;
   if (!k.trapped) {
-    root.extent = find_extent(b, d0, width, root.iterations);
+    root.extent = find_extent(b, d0, width, root.iterations, root.slope);
     return root;
   }
   // Rough flat base: psi_F such that the last fan ray meets the axis at psi = pi/2. The axis
@@ -445,7 +622,7 @@ NetRoot find_net(const Problem& problem, const Ctx& k, Builder& b) {
     b.fan_psi = psi_f;
     Eval e{psi_f, 0.0, d, false};
     try {
-      e.d = find_extent(b, d, kCoarseBracket, root.iterations, &e.landed);
+      e.d = find_extent(b, d, kCoarseBracket, root.iterations, root.slope, &e.landed);
     } catch (const ComputeError&) {
       e.landed = false;
     }
