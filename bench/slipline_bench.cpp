@@ -36,13 +36,9 @@ void BM_CircleTresca(benchmark::State& state) {
   }
   state.SetComplexityN(static_cast<int64_t>(p.n));
   state.counters["nodes"] = static_cast<double>(nodes);
-  state.counters["ns_per_node"] = benchmark::Counter(
-      static_cast<double>(nodes) * 1e-9,
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_CircleTresca)
-    ->RangeMultiplier(2)
-    ->Range(50, 1600)
+    ->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Arg(800)->Arg(1600)
     ->Complexity(benchmark::oNSquared)
     ->Unit(benchmark::kMillisecond);
 
@@ -99,8 +95,7 @@ void BM_Triangulate(benchmark::State& state) {
   state.SetComplexityN(static_cast<int64_t>(s.problem.n));
 }
 BENCHMARK(BM_Triangulate)
-    ->RangeMultiplier(2)
-    ->Range(50, 800)
+    ->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Arg(800)
     ->Complexity(benchmark::oNSquared)
     ->Unit(benchmark::kMillisecond);
 

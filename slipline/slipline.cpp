@@ -475,10 +475,11 @@ bool secant_extent(Builder& b, double d0, double& slope, std::size_t& iterations
   d = x0;
   if (std::abs(f0) <= tol) return true;
   double s = slope;
-  for (int it = 0; it < kMaxSecantSteps; ++it, ++iterations) {
+  for (int it = 0; it < kMaxSecantSteps; ++it) {
     const double x1 = x0 - f0 / s;
     if (!(x1 > 0.0) || !std::isfinite(x1)) return false;
     const double f1 = b.build(x1);
+    ++iterations;
     if (!std::isfinite(f1)) return false;
     d = x1;
     if (x1 != x0 && f1 != f0) s = (f1 - f0) / (x1 - x0);
@@ -568,6 +569,7 @@ struct NetRoot {
   double fan_psi = 0.0;
   double slope = kNaN;  // dr_land/dd near the root, for the secant steps of a finer net
   double coarse_extent = kNaN;  // of this net's own coarse net (n_coarse), if it had one
+  double coarse_slope = kNaN;
   std::size_t coarse_n = 0;
   std::size_t iterations = 0;
 };
@@ -591,9 +593,15 @@ NetRoot find_net(const Problem& problem, const Ctx& k, Builder& b) {
       auto inv = [](std::size_t m) { return 1.0 / static_cast<double>(m); };
       const double w = (inv(coarse.n) - inv(problem.n)) / (inv(c.coarse_n) - inv(coarse.n));
       d0 = c.extent - w * (c.coarse_extent - c.extent);
+      // The slope dr_land/dd converges alike (the first secant step rests on it).
+      if (std::isfinite(c.coarse_slope) && std::isfinite(c.slope)) {
+        const double slope = c.slope - w * (c.coarse_slope - c.slope);
+        if (slope < 0.0) root.slope = slope;
+      }
     }
     psi0 = c.fan_psi;
-    root.slope = c.slope;
+    if (!std::isfinite(root.slope)) root.slope = c.slope;
+    root.coarse_slope = c.slope;
     root.coarse_extent = c.extent;
     root.coarse_n = coarse.n;
     width = kCoarseBracket;
