@@ -133,6 +133,28 @@ void bisector(double c1, double s1, double c2, double s2, double& c, double& s) 
   s = y * inv;
 }
 
+// rhs() of an alpha-chord (a) and a beta-chord (b) ending at the same point, with one division
+// per pair of denominators.
+void rhs_pair(const Ctx& k, double dra, double dza, double drb, double dzb, double ra, double rb,
+              double Ra, double Rb, double& ga, double& gb) {
+  if (k.gamma > 0.0) {
+    const double inv = 1.0 / (Ra * Rb);
+    ga += k.gamma * (dza - k.tan_phi * dra) * Rb * inv;
+    gb += k.gamma * (dzb + k.tan_phi * drb) * Ra * inv;
+  }
+  if (k.m > 0.0) {
+    const double guard = kAxisGuard * k.a;
+    if (ra > guard && rb > guard) {
+      const double inv = 1.0 / (ra * rb);
+      ga -= k.m * (dra - k.tan_mu * dza) * rb * inv;
+      gb -= k.m * (drb + k.tan_mu * dzb) * ra * inv;
+    } else {
+      if (ra > guard) ga -= k.m * (dra - k.tan_mu * dza) / ra;
+      if (rb > guard) gb -= k.m * (drb + k.tan_mu * dzb) / rb;
+    }
+  }
+}
+
 // Interior point C from its alpha-parent A and beta-parent B (modified Euler: trapezoidal
 // corrector passes until psi and X settle). tC receives C's direction cosines and circle
 // radius.
@@ -159,16 +181,20 @@ Node interior(const Ctx& k, const Node& A, const Trig& tA, const Node& B, const 
   double RC = 0.5 * (RA + RB);
   bool euler = true;
   double last_change = 0.0;  // of the previous corrector pass (none yet)
+  double inv_det = 0.0;
   const double dr = B.r - A.r, dz = B.z - A.z;
   const double uA = A.X - k.k * A.psi, vB = B.X + k.k * B.psi;
   const bool tresca = !(k.sin_phi > 0.0);
   for (int pass = 0; pass < kMaxCorrectorPasses; ++pass) {
-    const double det = sa * cb - ca * sb;  // sin(ta - tb), about -sin(2 mu)
-    const double la = (-dr * sb + dz * cb) / det;
+    // sin(ta - tb), about -sin(2 mu); in the corrector passes ta - tb = (psi_A - psi_B)/2 - 2 mu
+    // whatever psi_C, so its inverse is taken once.
+    if (euler || inv_det == 0.0) inv_det = 1.0 / (sa * cb - ca * sb);
+    const double la = (-dr * sb + dz * cb) * inv_det;
     C.r = A.r + la * ca;
     C.z = A.z + la * sa;
-    const double ga = rhs(k, -1.0, C.r - A.r, C.z - A.z, 0.5 * (A.r + C.r), 0.5 * (RA + RC));
-    const double gb = rhs(k, +1.0, C.r - B.r, C.z - B.z, 0.5 * (B.r + C.r), 0.5 * (RB + RC));
+    double ga = 0.0, gb = 0.0;
+    rhs_pair(k, C.r - A.r, C.z - A.z, C.r - B.r, C.z - B.z, 0.5 * (A.r + C.r),
+             0.5 * (B.r + C.r), 0.5 * (RA + RC), 0.5 * (RB + RC), ga, gb);
     // X_C - k psi_C = X_A - k psi_A + G_a;  X_C + k psi_C = X_B + k psi_B + G_b.
     const double u = uA + ga, v = vB + gb;
     const double X = 0.5 * (u + v), psi = (v - u) * k.half_inv_k;
@@ -194,6 +220,7 @@ Node interior(const Ctx& k, const Node& A, const Trig& tA, const Node& B, const 
     if (!euler && (change < kCorrectorTol || change * change < kCorrectorTol * last_change))
       break;
     if (!euler) last_change = change;
+    if (euler) inv_det = 0.0;  // the Euler pass's directions were the parents'
     euler = false;
   }
   tC.R = RC;
