@@ -65,7 +65,7 @@ struct FieldOptions {
       grading;
   std::optional<long long> n;
   long long grid_n = kDefaultGridN;
-  bool convergence = false, frozen_net = false, planar = false;
+  bool convergence = false, frozen_net = false, planar = false, vtk_ascii = false;
   std::string out_vtu, out_grid, out_csv, json;
 };
 
@@ -338,18 +338,9 @@ int run(FieldOptions o) {
 
   if (!o.out_vtu.empty() || !o.out_grid.empty()) {
     const mesh::Triangulation tri = slipline::triangulate(sol);
-    const auto fields = slipline::node_fields(sol);
-    if (!o.out_vtu.empty()) outputs.write(o.out_vtu, mesh::to_vtu(tri.mesh(), fields));
-    if (!o.out_grid.empty()) {
-      const mesh::Grid grid = slipline::covering_grid(sol, static_cast<std::size_t>(o.grid_n));
-      std::vector<std::vector<double>> values;
-      for (const auto& f : fields) values.push_back(f.values);
-      const mesh::GridSample gs = mesh::sample(tri, values, grid);
-      std::vector<mesh::NamedField> out;
-      for (std::size_t i = 0; i < fields.size(); ++i) out.push_back({fields[i].name, gs.fields[i]});
-      out.push_back({"inside", gs.inside});
-      outputs.write(o.out_grid, mesh::to_vti(grid, out));
-    }
+    if (!o.out_vtu.empty()) outputs.write(o.out_vtu, slipline::net_vtu(sol, tri, "", {}, o.vtk_ascii));
+    if (!o.out_grid.empty())
+      outputs.write(o.out_grid, slipline::net_vti(sol, tri, static_cast<std::size_t>(o.grid_n), o.vtk_ascii));
   }
   if (!o.out_csv.empty()) {
     Table t;
@@ -389,7 +380,9 @@ const Registration reg{"field", 30, [](CLI::App& parent) -> Runner {
   sub->add_flag("--frozen-net", o->frozen_net,
                 "integrate Eq. (A6) on WG-MALT's frozen planar net and compare with the closed form");
   sub->add_flag("--planar", o->planar, "switch the axisymmetric 1/r terms off (check)");
-  sub->add_option("--out-vtu", o->out_vtu, "VTU of the triangulated net (sigma_r, sigma_z, ...)");
+  sub->add_option("--out-vtu", o->out_vtu, "VTU of the triangulated net (stress tensor, principal stresses, folded cells; "
+                  "docs/vtk-output.md)");
+  sub->add_flag("--vtk-ascii", o->vtk_ascii, "write the VTK files as text (debugging; default binary)");
   sub->add_option("--out-grid", o->out_grid, "VTI of the field sampled on a regular r-z grid");
   sub->add_option("--grid-n", o->grid_n, "grid points across r for --out-grid (default 101)");
   sub->add_option("--out-csv", o->out_csv, "CSV of the stress along the intruder surface");

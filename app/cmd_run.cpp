@@ -127,7 +127,7 @@ void slipline_step(const ModelJob& job, const std::filesystem::path& out, const 
   slipline::validate(p);
   const slipline::Solution sol = slipline::solve(p);
   const auto vtu = out / (prefix + "slipline_field.vtu");
-  outputs.write(vtu, mesh::to_vtu(slipline::triangulate(sol).mesh(), slipline::node_fields(sol)));
+  outputs.write(vtu, slipline::net_vtu(sol, slipline::triangulate(sol), "", {}, false));
   std::cout << "  cone at full burial (R_p = R), C' = " << p.cohesion << " Pa"
             << (p.surcharge > 0.0 ? " (self-weight net, surcharge q = " + format_number(p.surcharge) + " Pa)"
                                   : std::string())

@@ -67,19 +67,25 @@ Indicators indicators(const dem::Snapshot& s, const CgFields& f, const std::vect
   return ind;
 }
 
+// The DEM fields in the VTK convention (y = -z, tension positive; the coarse-grained stress
+// is compression positive in (r, z downward), its velocity positive downward).
 std::vector<mesh::NamedField> dem_fields(const CgFields& f, const Indicators& ind) {
-  std::vector<double> p(f.size()), vr(f.size()), vz(f.size());
-  for (std::size_t k = 0; k < f.size(); ++k) {
-    p[k] = 0.5 * (f.sigma_rr[k] + f.sigma_zz[k]);
+  const std::size_t n = f.size();
+  std::vector<double> rr(n), yy(n), tt(n), vr(n), vy(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    rr[k] = -f.sigma_rr[k];
+    yy[k] = -f.sigma_zz[k];
+    tt[k] = -f.sigma_tt[k];
     vr[k] = ind.empty[k] > 0.0 ? kNaN : f.v_r[k];
-    vz[k] = ind.empty[k] > 0.0 ? kNaN : f.v_z[k];
+    vy[k] = ind.empty[k] > 0.0 ? kNaN : -f.v_z[k];
   }
-  return {{"dem_sigma_r_Pa", f.sigma_rr},     {"dem_sigma_z_Pa", f.sigma_zz},
-          {"dem_sigma_theta_Pa", f.sigma_tt}, {"dem_tau_rz_Pa", f.sigma_rz},
-          {"dem_p_Pa", p},                    {"dem_v_r_m_s", vr},
-          {"dem_v_z_m_s", vz},                {"dem_speed_m_s", ind.speed},
+  auto [tensor, principal] = mesh::axisymmetric_stress("dem_", rr, yy, tt, f.sigma_rz);
+  return {std::move(tensor), std::move(principal),
+          mesh::planar_vector("dem_velocity_m_s", vr, vy),
+          {"dem_speed_m_s", ind.speed},
           {"dem_packing_fraction", f.packing_fraction},
-          {"dem_moving", ind.moving},        {"dem_with_cone", ind.with_cone},
+          {"dem_moving", ind.moving},
+          {"dem_with_cone", ind.with_cone},
           {"in_dem_cone", ind.in_cone}};
 }
 
@@ -149,8 +155,7 @@ FieldsResult side_by_side(const dem::Snapshot& s, const FieldsOptions& o) {
   slipline::validate(prob);
   const slipline::Solution sol = slipline::solve(prob);
   const mesh::Triangulation tri = slipline::triangulate(sol);
-  std::vector<mesh::NamedField> sl = slipline::node_fields(sol);
-  for (auto& f : sl) f.name = "sl_" + f.name;
+  const std::vector<mesh::NamedField> sl = slipline::vtk_point_fields(sol, "sl_");
 
   // --- coarse graining on the net's nodes and on the grid ---
   const CoarseGrainSpec spec = [&] {
@@ -182,24 +187,23 @@ FieldsResult side_by_side(const dem::Snapshot& s, const FieldsOptions& o) {
 
   FieldsResult res;
   // VTU: the net with both fields.
-  std::vector<mesh::NamedField> vtu_fields = sl;
-  for (auto& f : dem_fields(cg_nodes, ind_nodes)) vtu_fields.push_back(std::move(f));
-  const auto& sl_sz = sl[1].values;  // sl_sigma_z_Pa (node_fields order: sigma_r, sigma_z, ...)
+  std::vector<mesh::NamedField> vtu_fields = dem_fields(cg_nodes, ind_nodes);
+  const auto& sl_sz = slipline::node_fields(sol)[1].values;  // sigma_z_Pa (node_fields order)
   std::vector<double> ratio(nodes.size());
   for (std::size_t k = 0; k < nodes.size(); ++k)
     ratio[k] = sl_sz[k] != 0.0 ? cg_nodes.sigma_zz[k] / sl_sz[k] : kNaN;
   vtu_fields.push_back({"sigma_z_ratio_dem_over_sl", ratio});
-  res.vtu = mesh::to_vtu(tri.mesh(), vtu_fields);
+  res.vtu = slipline::net_vtu(sol, tri, "sl_", std::move(vtu_fields), false);
   // VTI: the grid with both fields (slip line NaN outside its net).
   {
-    std::vector<std::vector<double>> values;
-    for (const auto& f : sl) values.push_back(f.values);
-    const mesh::GridSample gs = mesh::sample(tri, values, grid);
-    std::vector<mesh::NamedField> out;
-    for (std::size_t i = 0; i < sl.size(); ++i) out.push_back({sl[i].name, gs.fields[i]});
-    out.push_back({"sl_inside", gs.inside});
-    for (auto& f : dem_fields(cg_grid, ind_grid)) out.push_back(std::move(f));
-    res.vti = mesh::to_vti(grid, out);
+    mesh::VtkContent vc;
+    vc.point_data = mesh::sample_fields(tri, sl, grid, "sl_inside");
+    for (auto& f : dem_fields(cg_grid, ind_grid)) vc.point_data.push_back(std::move(f));
+    mesh::Grid g = grid;
+    mesh::depth_to_elevation(g, vc.point_data);
+    vc.field_data = mesh::convention_field_data(
+        "DEM layer and slip-line net on a grid: y = 0 on the DEM free surface, the cone axis at x = 0");
+    res.vti = mesh::to_vti(g, vc);
   }
 
   // --- 1. the plastic zone on the free surface ---

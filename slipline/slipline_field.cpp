@@ -54,3 +54,81 @@ mesh::Grid covering_grid(const Solution& solution, std::size_t nr) {
 }
 
 }  // namespace granpen::slipline
+
+namespace granpen::slipline {
+
+std::vector<mesh::NamedField> vtk_point_fields(const Solution& solution, const std::string& prefix) {
+  // Slip-line stresses are compression positive in (r, z downward); tension positive in
+  // (r, y = -z) the tensor is -sigma on the diagonal and T_ry = -T_rz = tau_rz.
+  const std::size_t n = solution.nodes.size();
+  std::vector<double> rr(n), yy(n), hoop(n), ry(n);
+  mesh::NamedField psi{prefix + "psi_rad", {}}, region{prefix + "region", {}};
+  for (std::size_t i = 0; i < n; ++i) {
+    const Node& node = solution.nodes[i];
+    const Stress s = stress_at(solution.problem, node);
+    rr[i] = -s.sigma_r;
+    yy[i] = -s.sigma_z;
+    hoop[i] = -s.sigma_theta;
+    ry[i] = s.tau_rz;
+    psi.values.push_back(node.psi);
+    region.values.push_back(static_cast<double>(static_cast<int>(node.region)));
+  }
+  auto [tensor, principal] = mesh::axisymmetric_stress(prefix, rr, yy, hoop, ry);
+  return {std::move(tensor), std::move(principal), std::move(psi), std::move(region)};
+}
+
+std::vector<double> folded_triangles(const Solution& solution, const mesh::TriangleMesh& mesh) {
+  // Orientation of each net cell against the majority, as the fold report counts them.
+  constexpr double kDegenerateArea = 1e-10;  // of a^2 / n^2, the fold report's tolerance
+  const double a = solution.problem.radius;
+  const double n2 = static_cast<double>(solution.problem.n * solution.problem.n);
+  const double tiny = kDegenerateArea * a * a / n2;
+  std::vector<double> area(solution.cells.size());
+  std::size_t positive = 0, negative = 0;
+  for (std::size_t i = 0; i < solution.cells.size(); ++i) {
+    const Cell& c = solution.cells[i];
+    for (int q = 0; q < c.corners; ++q) {
+      const Node& u = solution.nodes[c.v[q]];
+      const Node& w = solution.nodes[c.v[(q + 1) % c.corners]];
+      area[i] += 0.5 * (u.r * w.z - w.r * u.z);
+    }
+    positive += area[i] > tiny ? 1U : 0U;
+    negative += area[i] < -tiny ? 1U : 0U;
+  }
+  const double expected = positive >= negative ? 1.0 : -1.0;
+  std::vector<bool> corner(solution.nodes.size(), false);
+  for (std::size_t i = 0; i < solution.cells.size(); ++i)
+    if (area[i] * expected < -tiny)
+      for (int q = 0; q < solution.cells[i].corners; ++q) corner[solution.cells[i].v[q]] = true;
+  std::vector<double> flag;
+  flag.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles)
+    flag.push_back(corner[t[0]] || corner[t[1]] || corner[t[2]] ? 1.0 : 0.0);
+  return flag;
+}
+
+std::string net_vtu(const Solution& solution, const mesh::Triangulation& tri, const std::string& prefix,
+                    std::vector<mesh::NamedField> extra, bool ascii) {
+  mesh::VtkContent c;
+  c.point_data = vtk_point_fields(solution, prefix);
+  for (auto& f : extra) c.point_data.push_back(std::move(f));
+  c.cell_data.push_back({"folded", folded_triangles(solution, tri.mesh())});
+  c.field_data = mesh::convention_field_data(
+      "slip-line net: y = 0 on the free surface, the intruder's axis at x = 0");
+  c.ascii = ascii;
+  return mesh::to_vtu(mesh::depth_to_elevation(tri.mesh()), c);
+}
+
+std::string net_vti(const Solution& solution, const mesh::Triangulation& tri, std::size_t nr,
+                    bool ascii) {
+  mesh::Grid grid = covering_grid(solution, nr);
+  mesh::VtkContent c;
+  c.point_data = mesh::sample_fields(tri, vtk_point_fields(solution, ""), grid, "inside");
+  mesh::depth_to_elevation(grid, c.point_data);
+  c.field_data = mesh::convention_field_data(
+      "slip-line net sampled on a grid: y = 0 on the free surface, the axis at x = 0; NaN outside the net");
+  c.ascii = ascii;
+  return mesh::to_vti(grid, c);
+}
+
+}  // namespace granpen::slipline

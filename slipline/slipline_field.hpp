@@ -15,6 +15,26 @@ namespace granpen::slipline {
 /// [Pa, rad] and region (0 passive, 1 fan, 2 active).
 std::vector<mesh::NamedField> node_fields(const Solution& solution);
 
+/// The net's point fields in the VTK convention of mesh/vtk_writer.hpp (y = elevation = -z,
+/// tension positive): `<prefix>stress_Pa` (tensor), `<prefix>principal_stress_Pa`,
+/// `<prefix>psi_rad` and `<prefix>region`.
+std::vector<mesh::NamedField> vtk_point_fields(const Solution& solution, const std::string& prefix);
+
+/// Per triangle of `mesh` (the net's nodes as its points): 1 where a vertex is a corner of an
+/// inverted (folded) cell of the net, else 0. The cells are those of the fold report
+/// (Solution::fold), with its tolerance on degenerate cells.
+std::vector<double> folded_triangles(const Solution& solution, const mesh::TriangleMesh& mesh);
+
+/// The net as a .vtu in the VTK convention: vtk_point_fields (names prefixed by `prefix`),
+/// then `extra` point fields, and the cell array `folded`.
+std::string net_vtu(const Solution& solution, const mesh::Triangulation& tri, const std::string& prefix,
+                    std::vector<mesh::NamedField> extra, bool ascii);
+
+/// The net sampled on covering_grid(solution, nr) as a .vti in the VTK convention, with the
+/// point array `inside`.
+std::string net_vti(const Solution& solution, const mesh::Triangulation& tri, std::size_t nr,
+                    bool ascii);
+
 /// Triangulation of the net's nodes in the (r, z) plane (x = r, y = z, z downward).
 mesh::Triangulation triangulate(const Solution& solution);
 

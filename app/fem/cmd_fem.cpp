@@ -317,18 +317,19 @@ int run(FemOptions o) {
     outputs.write(o.out_csv, to_csv(t));
   }
   if (!o.out_vtu.empty()) {
+    // The FE frame is already the VTK convention's (z up, 0 on the surface, tension positive).
     const auto& f = res.fields;
-    outputs.write(o.out_vtu,
-                  mesh::to_vtu(mesh::linear_subdivision(res.mesh),
-                               {{"u_r_m", f.u_r},
-                                {"u_z_m", f.u_z},
-                                {"sigma_rr_Pa", f.sigma_rr},
-                                {"sigma_zz_Pa", f.sigma_zz},
-                                {"sigma_tt_Pa", f.sigma_tt},
-                                {"sigma_rz_Pa", f.sigma_rz},
-                                {"plastic_strain_eq", f.plastic_strain},
-                                {"yielded_fraction", f.plastic},
-                                    {"plastic_rate", f.plastic_rate}}));
+    mesh::VtkContent vc;
+    auto [tensor, principal] = mesh::axisymmetric_stress("", f.sigma_rr, f.sigma_zz, f.sigma_tt, f.sigma_rz);
+    vc.point_data = {mesh::planar_vector("displacement_m", f.u_r, f.u_z),
+                     std::move(tensor),
+                     std::move(principal),
+                     {"plastic_strain_eq", f.plastic_strain},
+                     {"yielded_fraction", f.plastic},
+                     {"plastic_rate", f.plastic_rate}};
+    vc.field_data = mesh::convention_field_data(
+        "finite-element mesh: y = 0 on the surface under the intruder, the axis at x = 0");
+    outputs.write(o.out_vtu, mesh::to_vtu(mesh::linear_subdivision(res.mesh), vc));
   }
   if (!o.json.empty()) outputs.write(o.json, js.dump(2) + "\n");
   outputs.commit();

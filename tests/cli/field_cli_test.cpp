@@ -56,7 +56,7 @@ TEST(FieldCli, ExportsOpenInVtk) {
       "cd '" + dir.string() +
       "' && /usr/bin/python3 -c \"import vtk,sys\n"
       "u=vtk.vtkXMLUnstructuredGridReader(); u.SetFileName('net.vtu'); u.Update(); o=u.GetOutput()\n"
-      "assert o.GetNumberOfCells()>100 and o.GetPointData().GetArray('sigma_z_Pa') is not None\n"
+      "assert o.GetNumberOfCells()>100 and o.GetPointData().GetArray('stress_Pa').GetNumberOfComponents()==6\n"
       "assert o.GetPointData().GetArray('region').GetRange()==(0.0,2.0)\n"
       "g=vtk.vtkXMLImageDataReader(); g.SetFileName('grid.vti'); g.Update(); d=g.GetOutput()\n"
       "assert d.GetDimensions()[0]==40 and d.GetPointData().GetArray('inside').GetRange()[1]==1.0\n"

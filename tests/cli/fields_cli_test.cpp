@@ -116,22 +116,27 @@ TEST(FieldsCli, SyntheticSnapshotGivesTheKnownZonesAndAVtuThatOpens) {
 
   if (std::system("/usr/bin/python3 -c 'import vtk' > /dev/null 2>&1") != 0)
     GTEST_SKIP() << "python3-vtk9 not available";
-  // lithostatic sigma_z at r = 15 mm, z = 12 mm: the lattice's pi/6 rho g z (checked in VTK)
+  // lithostatic sigma_z at r = 15 mm, 12 mm deep: the lattice's pi/6 rho g z, tension positive
+  // (negative) at elevation y = -12 mm (checked in VTK)
   const std::string script =
       "cd '" + (dir / "out").string() +
       "' && /usr/bin/python3 -c \"import vtk,math\n"
       "u=vtk.vtkXMLUnstructuredGridReader(); u.SetFileName('fields.vtu'); u.Update(); o=u.GetOutput()\n"
       "pd=o.GetPointData()\n"
       "names=[pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays())]\n"
-      "need=['sl_sigma_z_Pa','dem_sigma_z_Pa','sl_p_Pa','dem_p_Pa','dem_v_r_m_s','dem_v_z_m_s','dem_packing_fraction','sl_region','dem_moving']\n"
-      "assert all(n in names for n in need), names\n"
+      "need={'sl_stress_Pa':6,'sl_principal_stress_Pa':3,'dem_stress_Pa':6,'dem_principal_stress_Pa':3,"
+      "'dem_velocity_m_s':3,'dem_packing_fraction':1,'sl_region':1,'dem_moving':1}\n"
+      "assert all(n in names and pd.GetArray(n).GetNumberOfComponents()==c for n,c in need.items()), names\n"
       "assert o.GetNumberOfPoints()>100 and o.GetNumberOfCells()>100\n"
+      "assert abs(o.GetBounds()[3])<1e-12 and o.GetBounds()[2]<0\n"
+      "assert o.GetCellData().GetArray('folded') is not None\n"
+      "assert o.GetFieldData().GetAbstractArray('stress_sign').GetValue(0)=='tension positive'\n"
       "g=vtk.vtkXMLImageDataReader(); g.SetFileName('fields_grid.vti'); g.Update(); d=g.GetOutput()\n"
-      "nx,ny,nz=d.GetDimensions(); sz=d.GetPointData().GetArray('dem_sigma_z_Pa')\n"
+      "nx,ny,nz=d.GetDimensions(); sz=d.GetPointData().GetArray('dem_stress_Pa')\n"
       "sp=d.GetSpacing(); org=d.GetOrigin()\n"
-      "i=round((0.015-org[0])/sp[0]); j=round((0.012-org[1])/sp[1]); z=org[1]+j*sp[1]\n"
-      "v=sz.GetValue(j*nx+i); ref=math.pi/6*2500*9.8*z\n"
-      "assert abs(v/ref-1)<0.1, (v,ref)\n"
+      "i=round((0.015-org[0])/sp[0]); j=round((-0.012-org[1])/sp[1]); y=org[1]+j*sp[1]\n"
+      "v=sz.GetComponent(j*nx+i,1); ref=math.pi/6*2500*9.8*y\n"
+      "assert ref<0 and abs(v/ref-1)<0.1, (v,ref)\n"
       "print('vtk ok', v, ref)\"";
   EXPECT_EQ(std::system(script.c_str()), 0);
 }

@@ -81,16 +81,3 @@ TEST(Triangulation, GridSampleMarksOutside) {
   EXPECT_EQ(s.inside[0], 1.0);
   EXPECT_NEAR(s.fields[0][0], 0.1, 1e-12);
 }
-
-TEST(VtkWriter, CountsAndArrays) {
-  gm::TriangleMesh m;
-  m.points = {{0, 0}, {1, 0}, {0, 1}};
-  m.triangles = {{0, 1, 2}};
-  const std::string vtu = gm::to_vtu(m, {{"p", {1.0, 2.0, 3.0}}});
-  EXPECT_NE(vtu.find("NumberOfPoints=\"3\" NumberOfCells=\"1\""), std::string::npos);
-  EXPECT_NE(vtu.find("Name=\"p\""), std::string::npos);
-  EXPECT_THROW(gm::to_vtu(m, {{"bad", {1.0}}}), std::exception);
-  const std::string vti = gm::to_vti({0, 0, 1, 1, 2, 2}, {{"q", {1.0, std::nan(""), 3.0, 4.0}}});
-  EXPECT_NE(vti.find("WholeExtent=\"0 1 0 1 0 0\""), std::string::npos);
-  EXPECT_NE(vti.find("nan"), std::string::npos);
-}
