@@ -40,7 +40,7 @@ find_package(MPI REQUIRED COMPONENTS C)
 configure_file(core/version.hpp.in ${PROJECT_BINARY_DIR}/generated/core/version.hpp @ONLY)
 
 # Source folders in dependency order: core <- closedform; core <- mesh <- {slipline, fem};
-# core <- dem; {closedform, slipline, dem} <- compare <- app. fem (PETSc, MPI) is linked only by
+# core <- mesh <- dem (its VTK files); {closedform, slipline, dem} <- compare <- app. fem (PETSc, MPI) is linked only by
 # granpen-fem, tests/fem and the benchmarks.
 foreach(folder core closedform mesh slipline fem dem compare app)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${folder}/CMakeLists.txt)

@@ -23,6 +23,7 @@
 #include "dem/case.hpp"
 #include "dem/layer.hpp"
 #include "dem/snapshot.hpp"
+#include "dem/vtk_frames.hpp"
 #include "dem/workflow.hpp"
 
 namespace granpen::app {
@@ -33,12 +34,43 @@ const ParamSpec kDepth{"stop_depth", "stop depth", Dimension::kLength, "mm", Ran
 
 struct DemOptions {
   std::string case_file, layer, out = ".", resume, dump, snapshot_depths;
+  std::string frame = "last", particle_output = "vtk";
   int threads = 0;
   std::optional<double> depth;
   std::vector<std::string> allow_change;
   bool quiet = false;
   bool allow_floor_contact = false;
 };
+
+// The layer dump's frame `frame` ("last" or a whole number from 0), with one stderr line naming
+// the frame used; its description for summary.json in `source`.
+dem::Layer read_layer(const std::string& file, const std::string& frame, const char* command, bool quiet,
+                      nlohmann::json* source) {
+  std::optional<std::size_t> index;
+  if (frame != "last") {
+    std::size_t used = 0;
+    unsigned long long v = 0;
+    try {
+      v = std::stoull(frame, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != frame.size() || frame[0] == '-')
+      throw InputError("--frame '" + frame + "': 'last' or a frame number from 0 expected");
+    index = static_cast<std::size_t>(v);
+  }
+  const dem::Layer layer = dem::read_dump(file, index);
+  const std::string ts = layer.timestep ? ", ITEM: TIMESTEP " + std::to_string(*layer.timestep) : "";
+  if (!quiet)
+    std::cerr << "granpen dem " << command << ": " << file << ": frame " << layer.frame << " of "
+              << layer.frames << " (numbered from 0" << ts << ")\n";
+  if (source)
+    *source = {{"file", file},
+               {"frame", layer.frame},
+               {"frames", layer.frames},
+               {"timestep", layer.timestep ? nlohmann::json(*layer.timestep) : nlohmann::json()}};
+  return layer;
+}
 
 // The files a DEM command writes into its folder: refused now if one of them is an input or
 // exists and is not a regular file (the workflow writes them during and after the run).
@@ -110,11 +142,12 @@ int run_pack(const DemOptions& o) {
 int run_penetrate(const DemOptions& o) {
   const dem::DemCase c = load(o);
   if (o.layer.empty()) throw InputError("--layer FILE (a layer dump from `granpen dem pack` or LIGGGHTS) is required");
-  const dem::Layer layer = dem::read_dump(o.layer);
+  dem::PenetrateOptions opt;
+  const dem::Layer layer = read_layer(o.layer, o.frame, "penetrate", o.quiet, &opt.layer_source);
+  opt.particle_output = dem::parse_particle_output(o.particle_output);
   OutputFolder folder(o.out, "--out");
   check_outputs(o, folder, {"checkpoint.bin", "force_depth.csv", "summary.json"});
   const auto ctl = control(o, folder);
-  dem::PenetrateOptions opt;
   opt.stop_depth = o.depth;
   opt.allow_floor_contact = o.allow_floor_contact;
   if (!o.resume.empty()) opt.resume_dir = o.resume;
@@ -135,12 +168,14 @@ int run_penetrate(const DemOptions& o) {
 }
 
 int run_import(const DemOptions& o) {
-  const dem::Layer layer = dem::read_dump(o.dump);
+  const dem::Layer layer = read_layer(o.dump, o.frame, "import", false, nullptr);
   const dem::Particles p = dem::particles_from_layer(layer, 1.0);
   const dem::LayerStats s = dem::layer_stats(p, layer.width_x, layer.width_y);
   OutputFolder folder(o.out, "--out");
   check_outputs(o, folder, {"layer.vtp"});
-  dem::write_vtp(folder.path() / "layer.vtp", p);
+  dem::write_vtp(folder.path() / "layer.vtp", p,
+                 {0.5 * layer.width_x, 0.5 * layer.width_y, s.free_surface,
+                  "imported layer: y = 0 on its free surface, the box centre at x = z = 0"});
   folder.keep();
   std::cout << p.size() << " particles, box " << layer.width_x * 1e3 << " x " << layer.width_y * 1e3
             << " mm\npacking fraction " << s.packing_fraction << ", free surface "
@@ -187,6 +222,10 @@ const Registration reg{"dem", 40, [](CLI::App& parent) -> Runner {
   auto* pe = sub->add_subcommand("penetrate", "cone penetration at constant speed");
   pe->add_option("case", o->case_file, "DEM case TOML (docs/dem-case.md)")->required();
   pe->add_option("--layer", o->layer, "layer dump (granpen dem pack or LIGGGHTS: id type radius x y z)");
+  pe->add_option("--frame", o->frame, "frame of a multi-frame --layer dump: a number from 0, or last (default)");
+  pe->add_option("--particle-output", o->particle_output,
+                 "every run.vtk_interval: vtk (particles.pvd series, default), dump (particles.dump, "
+                 "LIGGGHTS/OVITO custom columns) or both");
   pe->add_option("--resume", o->resume, "continue the run checkpointed in this folder");
   add_quantity(pe, "--depth", o->depth, kDepth);
   pe->add_option("--allow-change", o->allow_change,
@@ -200,6 +239,7 @@ const Registration reg{"dem", 40, [](CLI::App& parent) -> Runner {
   auto* im = sub->add_subcommand("import", "read a LIGGGHTS/LAMMPS dump: statistics and VTP");
   im->add_option("dump", o->dump, "text dump with columns id type radius x y z")->required();
   im->add_option("--out,-o", o->out, "output folder");
+  im->add_option("--frame", o->frame, "frame of a multi-frame dump: a number from 0, or last (default)");
   auto* rp = sub->add_subcommand("repose", "sand pile poured on a disk: angle of repose (Fig. 3)");
   rp->add_option("case", o->case_file, "DEM case TOML (docs/dem-case.md, [repose])")->required();
   rp->add_option("--resume", o->resume, "continue the run checkpointed in this folder");

@@ -13,9 +13,12 @@
 
 namespace granpen::dem {
 
-Layer read_dump(const std::filesystem::path& path) {
+Layer read_dump(const std::filesystem::path& path, std::optional<std::size_t> frame) {
   LineReader in(path, kMaxDataInputBytes, "dump");
-  Layer layer;
+  Layer layer;   // the frame being read
+  Layer chosen;  // the frame asked for
+  std::size_t frames = 0;
+  std::optional<std::int64_t> timestep;
   std::string line;
   std::size_t lineno = 0;
   auto fail = [&](const std::string& why) {
@@ -41,7 +44,14 @@ Layer read_dump(const std::filesystem::path& path) {
   bool pending = false;  // `line` holds an ITEM line read at the end of an ATOMS section
   while (pending || next()) {
     pending = false;
-    if (line.rfind("ITEM: BOX BOUNDS", 0) == 0) {
+    if (line.rfind("ITEM: TIMESTEP", 0) == 0) {
+      if (!next()) fail("the timestep is missing");
+      std::istringstream ss(line);
+      long long t = -1;
+      std::string rest;
+      if (!(ss >> t) || (ss >> rest)) fail("expected a whole timestep, found '" + line + "'");
+      timestep = t;
+    } else if (line.rfind("ITEM: BOX BOUNDS", 0) == 0) {
       double lo[3], hi[3];
       for (int d = 0; d < 3; ++d) {
         if (!next()) fail("box bounds end early");
@@ -96,26 +106,53 @@ Layer read_dump(const std::filesystem::path& path) {
       check_count();
       declared.reset();
       have_atoms = true;
+      if (!frame || *frame == frames) {
+        chosen = layer;
+        chosen.frame = frames;
+        chosen.timestep = timestep;
+        if (!have_box) throw FileError(path.string() + ": no 'ITEM: BOX BOUNDS' section before frame " +
+                                       std::to_string(frames));
+      }
+      ++frames;
+      timestep.reset();
     }
   }
   if (!have_box) throw FileError(path.string() + ": no 'ITEM: BOX BOUNDS' section");
-  if (!have_atoms || layer.id.empty()) throw FileError(path.string() + ": no atoms");
-  return layer;
+  if (!have_atoms) throw FileError(path.string() + ": no atoms");
+  if (frame && *frame >= frames)
+    throw InputError("--frame " + std::to_string(*frame) + ": " + path.string() + " has " +
+                     std::to_string(frames) + " frame(s), numbered 0 to " + std::to_string(frames - 1));
+  if (chosen.id.empty()) throw FileError(path.string() + ": no atoms in frame " + std::to_string(chosen.frame));
+  chosen.frames = frames;
+  return chosen;
 }
 
-void write_dump(const std::filesystem::path& path, const Particles& p, double width_x,
-                double width_y, double height, std::int64_t step) {
+std::string dump_frame(const Particles& p, double width_x, double width_y, double height,
+                       std::int64_t step, bool dynamics) {
   std::ostringstream out;
   out.precision(10);
   out << "ITEM: TIMESTEP\n" << step << "\nITEM: NUMBER OF ATOMS\n" << p.size()
       << "\nITEM: BOX BOUNDS pp pp ff\n0 " << width_x << "\n0 " << width_y << "\n0 " << height
-      << "\nITEM: ATOMS id type radius x y z\n";
+      << (dynamics ? "\nITEM: ATOMS id type x y z vx vy vz fx fy fz omegax omegay omegaz radius\n"
+                   : "\nITEM: ATOMS id type radius x y z\n");
   std::vector<std::size_t> order(p.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&p](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
-  for (std::size_t i : order)
-    out << p.id[i] << " 1 " << p.radius[i] << " " << p.x[i] << " " << p.y[i] << " " << p.z[i] << "\n";
-  write_file_atomic(path, out.str());
+  for (const std::size_t i : order) {
+    if (!dynamics) {
+      out << p.id[i] << " 1 " << p.radius[i] << " " << p.x[i] << " " << p.y[i] << " " << p.z[i] << "\n";
+      continue;
+    }
+    out << p.id[i] << " 1 " << p.x[i] << " " << p.y[i] << " " << p.z[i] << " " << p.vx[i] << " "
+        << p.vy[i] << " " << p.vz[i] << " " << p.fx[i] << " " << p.fy[i] << " " << p.fz[i] << " "
+        << p.wx[i] << " " << p.wy[i] << " " << p.wz[i] << " " << p.radius[i] << "\n";
+  }
+  return out.str();
+}
+
+void write_dump(const std::filesystem::path& path, const Particles& p, double width_x,
+                double width_y, double height, std::int64_t step) {
+  write_file_atomic(path, dump_frame(p, width_x, width_y, height, step, false));
 }
 
 Particles particles_from_layer(const Layer& layer, double density) {
@@ -126,29 +163,6 @@ Particles particles_from_layer(const Layer& layer, double density) {
           {layer.x[k], layer.y[k], layer.z[k]});
   }
   return p;
-}
-
-void write_vtp(const std::filesystem::path& path, const Particles& p) {
-  std::ostringstream o;
-  o.precision(9);
-  const std::size_t n = p.size();
-  o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-    << "<PolyData>\n<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
-    << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n<PointData Scalars=\"radius\">\n"
-    << "<DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) o << p.radius[i] << "\n";
-  o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"id\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) o << p.id[i] << "\n";
-  o << "</DataArray>\n<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) o << p.vx[i] << " " << p.vy[i] << " " << p.vz[i] << "\n";
-  o << "</DataArray>\n</PointData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) o << p.x[i] << " " << p.y[i] << " " << p.z[i] << "\n";
-  o << "</DataArray>\n</Points>\n<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) o << i << "\n";
-  o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) o << i + 1 << "\n";
-  o << "</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n";
-  write_file_atomic(path, o.str());
 }
 
 LayerStats layer_stats(const Particles& p, double width_x, double width_y) {

@@ -1,8 +1,10 @@
 #pragma once
 // Particle layers on disk: LIGGGHTS/LAMMPS text dumps (`ITEM: ATOMS id type radius x y z ...`),
 // read for import (both engines start from the same packing) and written by `granpen dem pack`;
-// VTP (ParaView PolyData) particle files; layer statistics (packing fraction, free surface).
+// layer statistics (packing fraction, free surface).
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "dem/system.hpp"
@@ -13,21 +15,26 @@ struct Layer {
   double width_x = 0.0, width_y = 0.0;  // periodic box (from the dump's BOX BOUNDS)
   std::vector<std::int64_t> id;
   std::vector<double> radius, x, y, z;
+  std::size_t frame = 0, frames = 0;    // the frame read (0 = first) of the dump's frames
+  std::optional<std::int64_t> timestep;  // its ITEM: TIMESTEP, if it has one
 };
 
-/// Reads a LIGGGHTS/LAMMPS text dump (last snapshot). Columns are found by name in the
+/// Reads frame `frame` (0 = the first ATOMS section; none: the last) of a LIGGGHTS/LAMMPS text
+/// dump; every frame is checked. Throws InputError for a frame the file does not have. Columns are found by name in the
 /// `ITEM: ATOMS` header (id, radius, x, y, z required; others ignored). Throws FileError
 /// "<file>:<line>: ..." on malformed content.
-Layer read_dump(const std::filesystem::path& path);
-/// Writes `id type radius x y z` (atomically).
+Layer read_dump(const std::filesystem::path& path, std::optional<std::size_t> frame = std::nullopt);
+/// One dump frame, rows by id, box [0, Lx) x [0, Ly) periodic and [0, height] fixed: columns
+/// `id type radius x y z`, or with `dynamics` the LIGGGHTS/OVITO custom columns `id type x y z
+/// vx vy vz fx fy fz omegax omegay omegaz radius`.
+std::string dump_frame(const Particles& p, double width_x, double width_y, double height,
+                       std::int64_t step, bool dynamics);
+/// Writes dump_frame(..., false) (atomically).
 void write_dump(const std::filesystem::path& path, const Particles& p, double width_x,
                 double width_y, double height, std::int64_t step);
 
 /// Particles from a layer (masses from the grain density), at rest.
 Particles particles_from_layer(const Layer& layer, double density);
-
-/// Writes particles as VTP PolyData (points, radius, id, velocity), atomically.
-void write_vtp(const std::filesystem::path& path, const Particles& p);
 
 struct LayerStats {
   double packing_fraction = 0.0;  // mean slab solid fraction over 20-80 % of the top centre height

@@ -20,6 +20,7 @@
 #include "core/input_file.hpp"
 #include "core/version.hpp"
 #include "dem/snapshot.hpp"
+#include "dem/vtk_frames.hpp"
 
 namespace granpen::dem {
 namespace {
@@ -535,7 +536,9 @@ PackResult pack(const DemCase& c, const RunControl& ctl, const ResumeOptions& op
   res.wall_seconds = seconds_since(t0);
   res.layer_file = ctl.out_dir / "layer.dump";
   write_dump(res.layer_file, sys->particles(), c.box.width_x, c.box.width_y, c.box.height, sys->steps());
-  write_vtp(ctl.out_dir / "layer.vtp", sys->particles());
+  write_vtp(ctl.out_dir / "layer.vtp", sys->particles(),
+            {0.5 * c.box.width_x, 0.5 * c.box.width_y, res.stats.free_surface,
+             "packed layer: y = 0 on its free surface, the box centre (the cone axis) at x = z = 0"});
   res.summary = {{"version", kVersion},
                  {"citations", citations_json(material_model(c).citations())},
                  {"command", "dem pack"},
@@ -820,7 +823,8 @@ ReposeResult repose(const DemCase& c, const RunControl& ctl, const ResumeOptions
   res.steps = sys.steps();
   res.wall_seconds = seconds_since(t0);
 
-  write_vtp(ctl.out_dir / "pile.vtp", p);
+  write_vtp(ctl.out_dir / "pile.vtp", p,
+            {cx, cy, 0.0, "sand pile: y = 0 on the floor, the disk centre at x = z = 0"});
   Table t;
   t.names = {"rho_m", "top_m"};
   t.columns.assign(2, {});
@@ -1037,6 +1041,12 @@ PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl
   if (!opt.allow_floor_contact) require_tip_above_floor(stop, sys.particles(), st.free_surface);
   const auto ck_steps = steps_between(c.run.checkpoint_interval, dt);
   const auto vtk_steps = steps_between(c.run.vtk_interval, dt);
+  std::optional<FrameSeries> frames;
+  if (c.run.vtk_interval > 0.0)
+    frames.emplace(ctl.out_dir, opt.particle_output, dt, vtk_steps, st.done,
+                   VtkFrame{0.5 * c.box.width_x, 0.5 * c.box.width_y, st.free_surface,
+                            "penetration: y = 0 on the undisturbed free surface, the cone axis at x = z = 0"},
+                   c.box.width_x, c.box.width_y, c.box.height);
   const std::filesystem::path ck = ctl.out_dir / "checkpoint.bin";
   const Vec3 start_tip{0.5 * c.box.width_x, 0.5 * c.box.width_y, st.free_surface + c.cone.gap};
   PenetrateResult res;
@@ -1057,7 +1067,8 @@ PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl
     const double depth_now = sys.cone() ? st.free_surface - sys.cone()->tip.z : -stop;
     const std::vector<double> snaps = sys.cone() ? snapshots_due(opt.snapshot_depths, depth_now, depth_now + travel_per_step)
                                                  : std::vector<double>{};
-    sys.set_record_contacts(!snaps.empty());
+    const bool frame_due = frames && (st.done + 1) % vtk_steps == 0;  // coordination numbers
+    sys.set_record_contacts(!snaps.empty() || frame_due);
     sys.step();
     ++st.done;
     for (const double d : snaps)
@@ -1076,8 +1087,11 @@ PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl
         st.samples = 0;
       }
     }
-    if (st.done % vtk_steps == 0)
-      write_vtp(ctl.out_dir / ("particles_" + std::to_string(st.done) + ".vtp"), sys.particles());
+    if (frame_due) {
+      std::optional<std::pair<ConeGeometry, Vec3>> cone;
+      if (sys.cone()) cone.emplace(geom, sys.cone()->tip);
+      frames->write(sys.particles(), sys.contacts(), st.done, cone);
+    }
     const bool stop_now = ctl.stop_requested && ctl.stop_requested();
     if (st.done % ck_steps == 0 || stop_now) {
       write_checkpoint(ck, fp, sys, st);
@@ -1129,6 +1143,7 @@ PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl
                  {"final_F_z_N", res.rows.empty() ? 0.0 : res.rows.back().fz},
                  {"final_depth_m", res.rows.empty() ? 0.0 : res.rows.back().depth},
                  {"warnings", c.warnings}};
+  if (!opt.layer_source.is_null()) res.summary["layer"] = opt.layer_source;
   write_file_atomic(ctl.out_dir / "summary.json", res.summary.dump(2) + "\n");
   return res;
 }

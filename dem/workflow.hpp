@@ -13,6 +13,7 @@
 #include "dem/case.hpp"
 #include "dem/layer.hpp"
 #include "dem/system.hpp"
+#include "dem/vtk_frames.hpp"
 
 namespace granpen::dem {
 
@@ -134,6 +135,10 @@ struct PenetrateOptions {
   std::vector<std::string> allow_change;
   // The stop depth may bring the tip within a grain diameter of the floor (require_tip_above_floor).
   bool allow_floor_contact = false;
+  // Every run.vtk_interval: particles_<step>.vtp + cone_<step>.vtp listed in particles.pvd
+  // (kVtk), frames of particles.dump (kDump), or both (dem/vtk_frames.hpp).
+  ParticleOutput particle_output = ParticleOutput::kVtk;
+  nlohmann::json layer_source;  // where the layer came from (file, frame), copied to summary.json
 };
 
 /// `granpen dem penetrate`: the cone at constant speed into `layer` until fully buried (or

@@ -13,6 +13,7 @@
 
 #include "dem/case.hpp"
 #include "dem/layer.hpp"
+#include "dem/vtk_frames.hpp"
 #include "dem/workflow.hpp"
 
 namespace granpen::dem {
@@ -79,12 +80,13 @@ TEST(Repose, PileFilesOpenInVtk) {
   const auto d = temp_dir("vtk");
   Particles p;
   for (int k = 0; k < 5; ++k) p.add(k + 1, 1e-3 * (1 + k), 1e-6, {0.01 * k, 0.002, 0.003 * k});
-  write_vtp(d / "p.vtp", p);
+  write_vtp(d / "p.vtp", p, VtkFrame{0.0, 0.0, 0.0, "test"});
   const std::string script =
       "import vtk,sys\n"
       "r=vtk.vtkXMLPolyDataReader(); r.SetFileName(sys.argv[1]); r.Update()\n"
-      "o=r.GetOutput(); n=o.GetNumberOfPoints(); a=o.GetPointData().GetArray('radius')\n"
-      "ok = n==5 and a is not None and abs(a.GetValue(4)-5e-3)<1e-12 and abs(o.GetPoint(3)[2]-0.009)<1e-12\n"
+      "o=r.GetOutput(); n=o.GetNumberOfPoints(); a=o.GetPointData().GetArray('radius_m')\n"
+      "ok = n==5 and a is not None and abs(a.GetValue(4)-5e-3)<1e-12 and abs(o.GetPoint(3)[1]-0.009)<1e-12\n"
+      "ok = ok and abs(o.GetPoint(3)[2]+0.002)<1e-12\n"
       "sys.exit(0 if ok else 1)\n";
   const auto sp = d / "check.py";
   { std::FILE* f = std::fopen(sp.c_str(), "w"); std::fputs(script.c_str(), f); std::fclose(f); }
