@@ -31,3 +31,22 @@ foreach(dir ${test_dirs})
   gtest_discover_tests(${test_target} DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS ${folder})
 endforeach()
+
+# Every VTK file granpen writes, loaded by VTK's own readers (python3-vtk9 of Debian's
+# interpreter): arrays, components and the one convention (tests/vtk/check_vtk_files.py).
+set(GRANPEN_VTK_PYTHON /usr/bin/python3 CACHE FILEPATH "Python interpreter with python3-vtk9 for tests/vtk")
+if(EXISTS ${GRANPEN_VTK_PYTHON} AND TARGET granpen)
+  add_test(NAME vtk.files_load_in_vtk
+           COMMAND ${GRANPEN_VTK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/vtk/check_vtk_files.py
+                   $<TARGET_FILE:granpen> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vtk_files)
+  set_tests_properties(vtk.files_load_in_vtk PROPERTIES LABELS vtk TIMEOUT 300)
+endif()
+# The screenshot check (bench/vtk_screenshots.py: VTK offscreen under xvfb-run), into the build
+# folder; skipped (77) without a display or xvfb.
+if(EXISTS ${GRANPEN_VTK_PYTHON} AND TARGET granpen)
+  add_test(NAME vtk.screenshots
+           COMMAND ${GRANPEN_VTK_PYTHON} ${PROJECT_SOURCE_DIR}/bench/vtk_screenshots.py $<TARGET_FILE:granpen>
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/vtk_screenshots
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/vtk_screenshots_work)
+  set_tests_properties(vtk.screenshots PROPERTIES LABELS vtk TIMEOUT 300 SKIP_RETURN_CODE 77)
+endif()
