@@ -42,10 +42,9 @@ struct DemOptions {
   bool allow_floor_contact = false;
 };
 
-// The layer dump's frame `frame` ("last" or a whole number from 0), with one stderr line naming
-// the frame used; its description for summary.json in `source`.
-dem::Layer read_layer(const std::string& file, const std::string& frame, const char* command, bool quiet,
-                      nlohmann::json* source) {
+// The layer dump's frame `frame` ("last" or a whole number from 0) and its description for
+// summary.json in `source`.
+dem::Layer read_layer(const std::string& file, const std::string& frame, nlohmann::json* source) {
   std::optional<std::size_t> index;
   if (frame != "last") {
     std::size_t used = 0;
@@ -59,17 +58,20 @@ dem::Layer read_layer(const std::string& file, const std::string& frame, const c
       throw InputError("--frame '" + frame + "': 'last' or a frame number from 0 expected");
     index = static_cast<std::size_t>(v);
   }
-  const dem::Layer layer = dem::read_dump(file, index);
-  const std::string ts = layer.timestep ? ", ITEM: TIMESTEP " + std::to_string(*layer.timestep) : "";
-  if (!quiet)
-    std::cerr << "granpen dem " << command << ": " << file << ": frame " << layer.frame << " of "
-              << layer.frames << " (numbered from 0" << ts << ")\n";
+  dem::Layer layer = dem::read_dump(file, index);
   if (source)
     *source = {{"file", file},
                {"frame", layer.frame},
                {"frames", layer.frames},
                {"timestep", layer.timestep ? nlohmann::json(*layer.timestep) : nlohmann::json()}};
   return layer;
+}
+
+// "FILE: frame F of N (numbered from 0, ITEM: TIMESTEP T)".
+std::string frame_used(const std::string& file, const dem::Layer& layer) {
+  const std::string ts = layer.timestep ? ", ITEM: TIMESTEP " + std::to_string(*layer.timestep) : "";
+  return file + ": frame " + std::to_string(layer.frame) + " of " + std::to_string(layer.frames) +
+         " (numbered from 0" + ts + ")";
 }
 
 // The files a DEM command writes into its folder: refused now if one of them is an input or
@@ -143,11 +145,13 @@ int run_penetrate(const DemOptions& o) {
   const dem::DemCase c = load(o);
   if (o.layer.empty()) throw InputError("--layer FILE (a layer dump from `granpen dem pack` or LIGGGHTS) is required");
   dem::PenetrateOptions opt;
-  const dem::Layer layer = read_layer(o.layer, o.frame, "penetrate", o.quiet, &opt.layer_source);
+  const dem::Layer layer = read_layer(o.layer, o.frame, &opt.layer_source);
   opt.particle_output = dem::parse_particle_output(o.particle_output);
   OutputFolder folder(o.out, "--out");
   check_outputs(o, folder, {"checkpoint.bin", "force_depth.csv", "summary.json"});
   const auto ctl = control(o, folder);
+  // A multi-frame dump: which frame the run starts from (always in summary.json's "layer").
+  if (layer.frames > 1 && !o.quiet) std::cerr << "granpen dem penetrate: layer " << frame_used(o.layer, layer) << "\n";
   opt.stop_depth = o.depth;
   opt.allow_floor_contact = o.allow_floor_contact;
   if (!o.resume.empty()) opt.resume_dir = o.resume;
@@ -168,7 +172,7 @@ int run_penetrate(const DemOptions& o) {
 }
 
 int run_import(const DemOptions& o) {
-  const dem::Layer layer = read_layer(o.dump, o.frame, "import", false, nullptr);
+  const dem::Layer layer = read_layer(o.dump, o.frame, nullptr);
   const dem::Particles p = dem::particles_from_layer(layer, 1.0);
   const dem::LayerStats s = dem::layer_stats(p, layer.width_x, layer.width_y);
   OutputFolder folder(o.out, "--out");
@@ -177,7 +181,8 @@ int run_import(const DemOptions& o) {
                  {0.5 * layer.width_x, 0.5 * layer.width_y, s.free_surface,
                   "imported layer: y = 0 on its free surface, the box centre at x = z = 0"});
   folder.keep();
-  std::cout << p.size() << " particles, box " << layer.width_x * 1e3 << " x " << layer.width_y * 1e3
+  std::cout << frame_used(o.dump, layer) << "\n"
+            << p.size() << " particles, box " << layer.width_x * 1e3 << " x " << layer.width_y * 1e3
             << " mm\npacking fraction " << s.packing_fraction << ", free surface "
             << s.free_surface * 1e3 << " mm, top " << s.top * 1e3 << " mm\nwrote "
             << (std::filesystem::path(o.out) / "layer.vtp").string() << "\n";

@@ -120,7 +120,13 @@ FrameSeries::FrameSeries(std::filesystem::path dir, ParticleOutput what, double 
         frame_text.clear();
         std::string step;
         std::getline(in, step);
-        keep = first_step > 0 && std::stoll(step) <= first_step;
+        long long t = 0;
+        try {
+          t = std::stoll(step);
+        } catch (const std::exception&) {
+          throw FileError(dump.string() + ": ITEM: TIMESTEP followed by '" + step + "', not a step");
+        }
+        keep = first_step > 0 && t <= first_step;
         frame_text = line + "\n" + step + "\n";
         continue;
       }
