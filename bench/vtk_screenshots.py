@@ -25,7 +25,7 @@ MIN_COLOURS = 30
 TINY_CASE = ('name = "tiny"\nmaterial = "spherical"\n[particles]\ndiameter_scale = 1.5\n'
              '[box]\nwidth_x = "24 mm"\nlayer_height = "10 mm"\nheight = "40 mm"\n[pack]\nseed = 11\n'
              '[cone]\nhalf_angle = "30 deg"\nradius = "5 mm"\nspeed = "200 mm/s"\nstop_depth = "3 mm"\n'
-             'gap = "1 mm"\nrelax_time = "0.002 s"\n[run]\nrayleigh_fraction = 0.3\n'
+             'gap = "2 mm"\nrelax_time = "0.002 s"\n[run]\nrayleigh_fraction = 0.3\n'
              'force_interval = "0.1 mm"\nvtk_interval = "0.005 s"\n')
 
 
