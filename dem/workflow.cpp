@@ -19,6 +19,7 @@
 #include "core/error.hpp"
 #include "core/hash.hpp"
 #include "core/input_file.hpp"
+#include "core/input_units.hpp"
 #include "core/progress.hpp"
 #include "core/version.hpp"
 #include "dem/cone_start.hpp"
@@ -561,6 +562,7 @@ PackResult pack(const DemCase& c, const RunControl& ctl, const ResumeOptions& op
                  {"citations", citations_json(material_model(c).citations())},
                  {"command", "dem pack"},
                  {"case", case_json(c, material_model(c))},
+                 {"input_units", input_units_json()},
                  {"threads", ctl.threads},
                  {"resumed", res.resumed},
                  {"inserted", res.inserted},
@@ -853,6 +855,7 @@ void write_pile_outputs(const DemCase& c, const RunControl& ctl, const ContactMo
                  {"citations", citations_json(model.citations())},
                  {"command", "dem repose"},
                  {"case", case_json(c, model)},
+                 {"input_units", input_units_json()},
                  {"threads", ctl.threads},
                  {"resumed", res.resumed},
                  {"disk_radius_m", g.disk_r},
@@ -1233,6 +1236,7 @@ PenetrateResult penetrate(const DemCase& c, const Layer& layer, const RunControl
                  {"citations", citations_json(model.citations())},
                  {"command", "dem penetrate"},
                  {"case", case_json(c, model)},
+                 {"input_units", input_units_json()},
                  {"threads", ctl.threads},
                  {"particles", res.particles},
                  {"free_surface_m", st.free_surface},

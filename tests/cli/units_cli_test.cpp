@@ -199,3 +199,31 @@ TEST_F(InvertLabFile, AColumnWithoutUnitIsRefusedNamingIt) {
 
 }  // namespace
 }  // namespace granpen::test
+
+namespace granpen::test {
+namespace {
+
+// DEM summaries echo the units of the case file as the other commands' JSON does.
+TEST(UnitsCli, DemSummariesEchoTheUnitsOfTheCase) {
+  const auto dir = scratch_dir("units_dem");
+  const auto r = run_granpen("dem pack '" + std::string(GRANPEN_SOURCE_DIR) +
+                             "/cases/dem/small.toml' -o pack --threads 1 --quiet", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(read_text_file(dir / "pack" / "summary.json"));
+  ASSERT_TRUE(j.contains("input_units")) << j.dump(1);
+  bool radius = false, width = false;
+  for (const auto& [key, u] : j.at("input_units").items()) {
+    if (key.find("radius") != std::string::npos && u.value("written", "") == "6 mm") {
+      radius = true;
+      EXPECT_EQ(u.value("unit", ""), "mm");
+      EXPECT_DOUBLE_EQ(u.value("si", 0.0), 0.006);
+      EXPECT_NE(u.value("from", "").find("small.toml"), std::string::npos) << u.dump();
+    }
+    if (key.find("width_x") != std::string::npos) width = u.value("written", "") == "30 mm";
+  }
+  EXPECT_TRUE(radius) << j.at("input_units").dump(1);
+  EXPECT_TRUE(width) << j.at("input_units").dump(1);
+}
+
+}  // namespace
+}  // namespace granpen::test
