@@ -1,7 +1,7 @@
 """Every VTK file granpen writes, loaded by VTK's own XML readers (python3-vtk9).
 
 Runs tiny cases of `field` (net .vtu, grid .vti, a folded net), `fem` (.vtu), `dem import`
-(layer .vtp), `dem penetrate` (particles.pvd of particle and cone .vtp, particles.dump) and
+and `dem pack` (layer .vtp), `dem penetrate` (particles.pvd of particle and cone .vtp, particles.dump) and
 `fields` (its .vtu and .vti from the penetration's snapshot), then checks in each file the
 arrays' names and numbers of components, the FieldData of the one convention
 (docs/vtk-output.md), the free surface at y = 0 with the material below it, and the sign of
@@ -197,6 +197,15 @@ def main():
     check("ITEM: ATOMS id type x y z vx vy vz fx fy fz omegax omegay omegaz radius" in text, dump + ": columns")
     r = granpen(["dem", "import", dump, "--frame", "1", "-o", "imp2"], WORK)
     check("frame 1 of %d" % text.count("ITEM: TIMESTEP") in r.stdout, "dem import --frame 1: " + r.stdout)
+
+    # --- dem pack of the same tiny case: its layer.vtp ---
+    granpen(["dem", "pack", case, "-o", "pk", "--threads", "1", "--quiet"], WORK)
+    path = os.path.join(WORK, "pk", "layer.vtp")
+    d = load(path)
+    arrays(d.GetPointData(), "point", particle_arrays, path)
+    y = points(d)[:, 1]
+    check(abs(y.max()) < 1.5e-3 and y.min() < -5e-3, path + ": free surface not at y = 0 (y in [%g, %g])" %
+          (y.min(), y.max()))
 
     # --- granpen fields on the snapshot ---
     snaps = [f for f in os.listdir(os.path.join(WORK, "pen")) if f.startswith("snapshot_")]
