@@ -25,6 +25,11 @@ foreach(dir ${test_dirs})
     GRANPEN_EXE="$<TARGET_FILE:granpen>")
   add_dependencies(${test_target} granpen)
   granpen_target_defaults(${test_target})
+  if(GRANPEN_SANITIZE)
+    # GCC 12 with -fsanitize=address reports -Wmaybe-uninitialized inside libstdc++'s std::regex
+    # (its std::function states) where nothing is uninitialised; the normal build keeps it.
+    target_compile_options(${test_target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
   if(EXISTS ${dir}/tests.cmake)
     include(${dir}/tests.cmake)
   endif()
