@@ -189,7 +189,8 @@ FieldsResult side_by_side(const dem::Snapshot& s, const FieldsOptions& o) {
   FieldsResult res;
   // VTU: the net with both fields.
   std::vector<mesh::NamedField> vtu_fields = dem_fields(cg_nodes, ind_nodes);
-  const auto& sl_sz = slipline::node_fields(sol)[1].values;  // sigma_z_Pa (node_fields order)
+  // sigma_z_Pa (node_fields order); the vector is kept, not a reference into a temporary.
+  const std::vector<double> sl_sz = std::move(slipline::node_fields(sol)[1].values);
   std::vector<double> ratio(nodes.size());
   for (std::size_t k = 0; k < nodes.size(); ++k)
     ratio[k] = sl_sz[k] != 0.0 ? cg_nodes.sigma_zz[k] / sl_sz[k] : kNaN;
