@@ -90,6 +90,15 @@ def check_stress(path, pts, stress, principal, near_axis_below, prefix=""):
     check(np.all(stress[sel, 1] < 0.0), path + ": %sstress YY not compressive (< 0) under the intruder" % prefix)
 
 
+def check_layer(path, particle_arrays):
+    """A packed layer's .vtp: the particle arrays, its free surface at y = 0, grains below."""
+    d = load(path)
+    arrays(d.GetPointData(), "point", particle_arrays, path)
+    y = points(d)[:, 1]
+    check(abs(y.max()) < 1.5e-3 and y.min() < -5e-3, path + ": free surface not at y = 0 (y in [%g, %g])" %
+          (y.min(), y.max()))
+
+
 def main():
     import numpy as np
     shutil.rmtree(WORK, ignore_errors=True)
@@ -144,12 +153,7 @@ def main():
     granpen(["dem", "import", layer, "-o", "imp"], WORK)
     particle_arrays = {"id": 1, "radius_m": 1, "velocity_m_s": 3, "angular_velocity_rad_s": 3, "force_N": 3,
                        "torque_N_m": 3}
-    path = os.path.join(WORK, "imp", "layer.vtp")
-    d = load(path)
-    arrays(d.GetPointData(), "point", particle_arrays, path)
-    y = points(d)[:, 1]
-    check(abs(y.max()) < 1.5e-3 and y.min() < -5e-3, path + ": free surface not at y = 0 (y in [%g, %g])" %
-          (y.min(), y.max()))
+    check_layer(os.path.join(WORK, "imp", "layer.vtp"), particle_arrays)
     case = os.path.join(WORK, "tiny.toml")
     with open(case, "w") as f:
         f.write('name = "tiny"\nmaterial = "spherical"\n[particles]\ndiameter_scale = 1.5\n'
@@ -200,12 +204,7 @@ def main():
 
     # --- dem pack of the same tiny case: its layer.vtp ---
     granpen(["dem", "pack", case, "-o", "pk", "--threads", "1", "--quiet"], WORK)
-    path = os.path.join(WORK, "pk", "layer.vtp")
-    d = load(path)
-    arrays(d.GetPointData(), "point", particle_arrays, path)
-    y = points(d)[:, 1]
-    check(abs(y.max()) < 1.5e-3 and y.min() < -5e-3, path + ": free surface not at y = 0 (y in [%g, %g])" %
-          (y.min(), y.max()))
+    check_layer(os.path.join(WORK, "pk", "layer.vtp"), particle_arrays)
 
     # --- granpen fields on the snapshot ---
     snaps = [f for f in os.listdir(os.path.join(WORK, "pen")) if f.startswith("snapshot_")]
