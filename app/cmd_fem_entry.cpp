@@ -1,17 +1,12 @@
 // `granpen fem` in granpen's --help. The command itself is the program granpen-fem (app/fem/):
 // main.cpp executes it before parsing when the first argument is `fem`; should the parser reach
 // this entry all the same, it runs granpen-fem with the arguments that follow.
-#include <cerrno>
-#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "app/command.hpp"
 #include "app/fem_program.hpp"
-#include "core/error.hpp"
-
-#include <unistd.h>
 
 namespace {
 
@@ -24,15 +19,12 @@ const granpen::app::Registration reg{"fem", 35, [](CLI::App& parent) -> granpen:
   sub->prefix_command();
   sub->set_help_flag();
   return [sub]() -> int {
-    const std::string program = granpen::app::fem_program_path();
-    std::vector<std::string> args{program, "fem"};
+    std::vector<std::string> args{"granpen", "fem"};
     for (const auto& a : sub->remaining()) args.push_back(a);
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
-    ::execv(program.c_str(), argv.data());
-    throw granpen::FileError("cannot run the finite-element program '" + program +
-                             "': " + std::strerror(errno));
+    return granpen::app::exec_fem_program(argv.data());
   };
 }};
 

@@ -2,11 +2,7 @@
 // (app/fem/), so that granpen itself loads neither PETSc nor MPI: `granpen fem ...` executes
 // granpen-fem from granpen's own folder with the same arguments (same pid and environment, so
 // `mpirun -np 2 granpen fem ...` works as before).
-#include <cerrno>
 #include <cstdlib>
-#include <cstring>
-#include <iostream>
-#include <string>
 #include <string_view>
 
 #include "app/cli.hpp"
@@ -35,14 +31,7 @@ void prefer_passive_openmp_wait(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 2 && std::string_view(argv[1]) == "fem") {
-    const std::string program = granpen::app::fem_program_path();
-    ::execv(program.c_str(), argv);
-    std::cerr << "granpen fem: error: cannot run the finite-element program '" << program
-              << "': " << std::strerror(errno)
-              << " (it is built and installed beside granpen; rebuild or reinstall granpen)\n";
-    return granpen::app::kExitFileError;
-  }
+  if (argc >= 2 && std::string_view(argv[1]) == "fem") return granpen::app::exec_fem_program(argv);
   prefer_passive_openmp_wait(argc, argv);
   return granpen::app::run_command_line(argc, argv);
 }
